@@ -1,0 +1,274 @@
+"""Compiled stance-phase integrator of the extended SLIP (Eqs. 1 and 4).
+
+An adaptive Dormand-Prince 5(4) stepper, compiled with numba, integrates the stance
+dynamics in foot-centred Cartesian coordinates ``s = [x, y, vx, vy]``:
+
+    r'' = r F / (m |r|) + [0, -g],   F = -k (|r| - l0) - d (|r|' - |r|'_td)
+
+(shifted damping, READING-NOTES item 1). Liftoff, the event ``F = 0`` after compression
+began (Eq. 4), is located by an Illinois root search on the step length of a single
+Dormand-Prince step from the last accepted state, so the event time carries the full
+accuracy of the integrator rather than that of an interpolant.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Status codes returned by the compiled core; mapped to reasons in return_map.py.
+OK = 0
+COM_HITS_GROUND = 1
+PULL = 2
+TIMEOUT = 3
+NONFINITE = 4
+STEP_UNDERFLOW = 5
+BUFFER_FULL = 6
+
+# Dormand-Prince 5(4) tableau.
+A21 = 1.0 / 5.0
+A31, A32 = 3.0 / 40.0, 9.0 / 40.0
+A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+A61, A62, A63, A64, A65 = (
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+)
+B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+E1, E3, E4, E5, E6, E7 = (
+    71.0 / 57600.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+)
+
+
+@njit(cache=True)
+def leg_force(s, k, l0, d, rdot_td):
+    """Leg force F of Eq. (1) with shifted damping [N]; positive pushes the COM away."""
+    r = math.sqrt(s[0] * s[0] + s[1] * s[1])
+    rdot = (s[0] * s[2] + s[1] * s[3]) / r
+    return -k * (r - l0) - d * (rdot - rdot_td)
+
+
+@njit(cache=True)
+def rhs(s, out, m, k, l0, g, d, rdot_td):
+    """Stance vector field ``out = ds/dt`` (foot at the origin)."""
+    x, y, vx, vy = s[0], s[1], s[2], s[3]
+    r = math.sqrt(x * x + y * y)
+    rdot = (x * vx + y * vy) / r
+    f = -k * (r - l0) - d * (rdot - rdot_td)
+    a = f / (m * r)
+    out[0] = vx
+    out[1] = vy
+    out[2] = a * x
+    out[3] = a * y - g
+
+
+@njit(cache=True)
+def _dp_step(s, h, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol):
+    """One Dormand-Prince step from ``s`` (with ``K[0] = f(s)``); returns the error norm."""
+    for i in range(4):
+        tmp[i] = s[i] + h * A21 * K[0, i]
+    rhs(tmp, K[1], m, k, l0, g, d, rdot_td)
+    for i in range(4):
+        tmp[i] = s[i] + h * (A31 * K[0, i] + A32 * K[1, i])
+    rhs(tmp, K[2], m, k, l0, g, d, rdot_td)
+    for i in range(4):
+        tmp[i] = s[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
+    rhs(tmp, K[3], m, k, l0, g, d, rdot_td)
+    for i in range(4):
+        tmp[i] = s[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
+    rhs(tmp, K[4], m, k, l0, g, d, rdot_td)
+    for i in range(4):
+        tmp[i] = s[i] + h * (
+            A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i]
+        )
+    rhs(tmp, K[5], m, k, l0, g, d, rdot_td)
+    for i in range(4):
+        ynew[i] = s[i] + h * (
+            B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i]
+        )
+    rhs(ynew, K[6], m, k, l0, g, d, rdot_td)
+    err = 0.0
+    for i in range(4):
+        e = h * (
+            E1 * K[0, i]
+            + E3 * K[2, i]
+            + E4 * K[3, i]
+            + E5 * K[4, i]
+            + E6 * K[5, i]
+            + E7 * K[6, i]
+        )
+        sc = atol + rtol * max(abs(s[i]), abs(ynew[i]))
+        err += (e / sc) ** 2
+    return math.sqrt(err / 4.0)
+
+
+@njit(cache=True)
+def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
+    """Integrate one stance phase from touchdown to liftoff.
+
+    Parameters
+    ----------
+    s0 : ndarray, shape (4,)
+        Touchdown state ``[x, y, vx, vy]`` relative to the foot [m, m/s].
+    m, k, l0, g, d : float
+        Mass [kg], stiffness [N/m], rest length [m], gravity [m/s^2], damping [N s/m].
+    tmax : float
+        Bound on the stance duration [s].
+    rtol, atol : float
+        Error tolerances of the adaptive stepper.
+    hmax : float
+        Largest step [s].
+    buf : ndarray, shape (n, 5)
+        Output rows ``[t, x, y, vx, vy]`` of the accepted steps when ``record``.
+    record : bool
+        Whether to fill ``buf``.
+
+    Returns
+    -------
+    status : int
+        ``OK`` on liftoff, else a failure code.
+    t : float
+        Stance time at liftoff or at the failure [s].
+    s : ndarray, shape (4,)
+        State at liftoff or at the failure.
+    n : int
+        Number of rows written to ``buf``.
+    nsteps : int
+        Number of accepted steps.
+    """
+    s = s0.copy()
+    rdot_td = (s[0] * s[2] + s[1] * s[3]) / math.sqrt(s[0] * s[0] + s[1] * s[1])
+    K = np.empty((7, 4))
+    tmp = np.empty(4)
+    ynew = np.empty(4)
+    rhs(s, K[0], m, k, l0, g, d, rdot_td)
+    t = 0.0
+    n = 0
+    nsteps = 0
+    if record:
+        buf[0, 0] = 0.0
+        buf[0, 1:] = s
+        n = 1
+    # A leg that touches down must start pushing: dF/dt > 0 at F = 0.
+    r0 = math.sqrt(s[0] * s[0] + s[1] * s[1])
+    v2 = s[2] * s[2] + s[3] * s[3]
+    rddot0 = (v2 - rdot_td * rdot_td) / r0 - g * s[1] / r0
+    dF0 = -k * rdot_td - d * rddot0
+    if not (dF0 > 0.0):
+        return PULL, 0.0, s, n, nsteps
+    h = min(hmax, 1e-3 * math.sqrt(m / k))
+    hmin = 1e-14 * math.sqrt(m / k)
+    f_prev = 0.0
+    while True:
+        if t >= tmax:
+            return TIMEOUT, t, s, n, nsteps
+        if h < hmin:
+            return STEP_UNDERFLOW, t, s, n, nsteps
+        err = _dp_step(s, h, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol)
+        if not math.isfinite(err):
+            h *= 0.25
+            continue
+        if err > 1.0:
+            h *= max(0.2, 0.9 * err ** -0.2)
+            continue
+        f_new = leg_force(ynew, k, l0, d, rdot_td)
+        if not math.isfinite(f_new):
+            return NONFINITE, t + h, ynew.copy(), n, nsteps
+        if f_new <= 0.0:
+            if nsteps == 0:
+                # F(0) = 0 is the touchdown itself: shrink the first step until F > 0.
+                h *= 0.1
+                continue
+            # Liftoff inside (t, t + h]: Illinois search on the step length.
+            lo, hi = 0.0, h
+            flo, fhi = f_prev, f_new
+            side = 0
+            for _ in range(100):
+                hm = (lo * fhi - hi * flo) / (fhi - flo)
+                if not (lo < hm < hi):
+                    hm = 0.5 * (lo + hi)
+                _dp_step(s, hm, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol)
+                fm = leg_force(ynew, k, l0, d, rdot_td)
+                if fm > 0.0:
+                    lo, flo = hm, fm
+                    if side == 1:
+                        fhi *= 0.5
+                    side = 1
+                else:
+                    hi, fhi = hm, fm
+                    if side == -1:
+                        flo *= 0.5
+                    side = -1
+                if hi - lo <= 1e-15 * (1.0 + t) or fm == 0.0:
+                    break
+            _dp_step(s, hi, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol)
+            t += hi
+            nsteps += 1
+            if record and n < buf.shape[0]:
+                buf[n, 0] = t
+                buf[n, 1:] = ynew
+                n += 1
+            return OK, t, ynew.copy(), n, nsteps
+        # Accept the step.
+        t += h
+        nsteps += 1
+        for i in range(4):
+            s[i] = ynew[i]
+            K[0, i] = K[6, i]
+        f_prev = f_new
+        if s[1] <= 0.0:
+            return COM_HITS_GROUND, t, s, n, nsteps
+        if record:
+            if n >= buf.shape[0]:
+                return BUFFER_FULL, t, s, n, nsteps
+            buf[n, 0] = t
+            buf[n, 1:] = s
+            n += 1
+        fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** -0.2))
+        h = min(hmax, h * fac)
+
+
+NO_APEX = 7
+
+
+@njit(cache=True)
+def apex_map(m, k, l0, g, y0, v0, d, a, tmax, rtol, atol, hmax):
+    """Apex-to-apex return map on raw floats (ballistic flights + compiled stance).
+
+    The caller has checked ``0 < a < pi`` and ``l0 sin(a) <= y0``.
+
+    Returns
+    -------
+    status : int
+    y1, v1 : float
+        Next apex height [m] and speed [m/s] (meaningful when ``status == OK``).
+    t_td, t_st, t_up : float
+        Descent, stance and ascent durations [s].
+    """
+    y_td = l0 * math.sin(a)
+    drop = max(y0 - y_td, 0.0)
+    t_td = math.sqrt(2.0 * drop / g)
+    s0 = np.empty(4)
+    s0[0] = -l0 * math.cos(a)
+    s0[1] = y_td
+    s0[2] = v0
+    s0[3] = -math.sqrt(2.0 * g * drop)
+    buf = np.empty((1, 5))
+    status, t_st, s, _, _ = integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, False)
+    if status != OK:
+        return status, math.nan, math.nan, t_td, t_st, math.nan
+    vy = s[3]
+    if not (vy > 0.0):
+        return NO_APEX, math.nan, math.nan, t_td, t_st, math.nan
+    t_up = vy / g
+    return OK, s[1] + vy * vy / (2.0 * g), s[2], t_td, t_st, t_up
