@@ -18,6 +18,7 @@ from scipy.optimize import least_squares
 
 from runlab.errors import InvalidParameter, UnreachableTarget
 from runlab.slip import _stance
+from runlab.slip.model import travel_direction
 from runlab.slip.options import DEFAULT_OPTIONS, StanceOptions
 from runlab.slip.params import ApexState, SlipParams
 
@@ -72,7 +73,7 @@ class _Problem:
         # Forward running uses the branch a <= pi/2 of sin(a) <= y0 / l0.
         ratio = apex.height / p.rest_length
         a_top = math.asin(ratio) if ratio < 1.0 else math.pi / 2 + 0.5
-        self.sign = 1.0 if apex.speed >= 0.0 else -1.0
+        self.sign = travel_direction(apex.speed)
         self.a_bounds = (MIN_ANGLE, a_top - 1e-12)
 
     def angle(self, u1: float) -> float:
@@ -241,7 +242,9 @@ def deadbeat_step(
     """
     if not (tol > 0 and math.isfinite(tol)):
         raise InvalidParameter("tol", tol, "a finite number > 0")
-    if not options.allow_reversal and apex.speed != 0.0 and target.speed * apex.speed < 0.0:
+    if not options.allow_reversal and travel_direction(target.speed) != travel_direction(
+        apex.speed
+    ):
         raise InvalidParameter(
             "target.speed",
             target.speed,

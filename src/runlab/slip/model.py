@@ -116,3 +116,12 @@ def leg_force(p: SlipParams, s: np.ndarray, damping: float, rdot_td: float) -> n
     r = np.hypot(s[..., 0], s[..., 1])
     rdot = (s[..., 0] * s[..., 2] + s[..., 1] * s[..., 3]) / r
     return -p.stiffness * (r - p.rest_length) - damping * (rdot - rdot_td)
+
+
+# Speeds within this band of zero count as hopping in place [m/s].
+SPEED_ZERO_TOL = 1e-9
+
+
+def travel_direction(speed: float) -> float:
+    """Direction of travel, +1 or -1; speeds within ``SPEED_ZERO_TOL`` of 0 count as +1."""
+    return 1.0 if speed >= -SPEED_ZERO_TOL else -1.0

@@ -14,7 +14,12 @@ import numpy as np
 
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.slip import _stance
-from runlab.slip.model import check_touchdown_angle, fall_to_touchdown
+from runlab.slip.model import (
+    SPEED_ZERO_TOL,
+    check_touchdown_angle,
+    fall_to_touchdown,
+    travel_direction,
+)
 from runlab.slip.options import DEFAULT_OPTIONS, StanceOptions
 from runlab.slip.params import ApexState, SlipParams
 
@@ -47,8 +52,7 @@ def _integration_bounds(p: SlipParams, options: StanceOptions) -> tuple[float, f
 def _check_reversal(apex: ApexState, v1: float, options: StanceOptions, t: float) -> None:
     if options.allow_reversal:
         return
-    direction = 1.0 if apex.speed >= 0.0 else -1.0
-    if direction * v1 < -1e-9 * (1.0 + abs(apex.speed)):
+    if travel_direction(apex.speed) * v1 < -SPEED_ZERO_TOL * (1.0 + abs(apex.speed)):
         raise StepFailure(
             "speed_reversal",
             f"the forward speed reversed from {apex.speed:.6g} to {v1:.6g} m/s",

@@ -1,0 +1,97 @@
+"""SLIP speed figures: return map and dead-beat step, against a solve_ivp reference.
+
+Run with ``make bench`` or ``.venv/bin/python benchmarks/bench_slip.py``. Prints medians;
+it asserts nothing. The reference is a plain ``scipy.integrate.solve_ivp`` implementation
+of the same return map (RK45 with event location for liftoff, analytic flight), written
+here so that the ratio is measured side by side in one process.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import statistics
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from runlab.slip import ApexState, SlipParams, return_map
+from runlab.slip.deadbeat import deadbeat_step
+
+
+def reference_return_map(p: SlipParams, apex: ApexState, d: float, a: float,
+                         rtol: float = 1e-10, atol: float = 1e-12) -> tuple[float, float]:
+    """Straightforward solve_ivp implementation of the same apex-to-apex map."""
+    m, k, l0, g = p.mass, p.stiffness, p.rest_length, p.gravity
+    y_td = l0 * math.sin(a)
+    s0 = [-l0 * math.cos(a), y_td, apex.speed, -math.sqrt(2 * g * (apex.height - y_td))]
+    rdot_td = (s0[0] * s0[2] + s0[1] * s0[3]) / l0
+
+    def force(s):
+        r = math.hypot(s[0], s[1])
+        return -k * (r - l0) - d * ((s[0] * s[2] + s[1] * s[3]) / r - rdot_td)
+
+    def f(t, s):
+        r = math.hypot(s[0], s[1])
+        acc = force(s) / (m * r)
+        return [s[2], s[3], acc * s[0], acc * s[1] - g]
+
+    def liftoff(t, s):
+        return force(s) if t > 1e-9 else 1.0
+
+    liftoff.terminal = True
+    liftoff.direction = -1
+    sol = solve_ivp(f, (0.0, 5.0), s0, events=liftoff, rtol=rtol, atol=atol)
+    s = sol.y_events[0][0]
+    return s[1] + s[3] ** 2 / (2 * g), s[2]
+
+
+def median_time(fn, n: int) -> float:
+    times = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main() -> None:
+    p = SlipParams.human()
+    apex = ApexState(1.0, 5.0)
+    d, a = 0.0, 1.187
+    return_map(p, apex, d, a)  # compile (or load the numba cache)
+    deadbeat_step(p, apex, ApexState(1.05, 4.5))
+
+    nxt = return_map(p, apex, d, a)
+    ref = reference_return_map(p, apex, d, a)
+    print(f"# SLIP benchmarks (human model, apex 1.0 m at 5.0 m/s), pid {os.getpid()}")
+    print(f"return_map           next apex ({nxt.height:.10f}, {nxt.speed:.10f})")
+    print(f"reference solve_ivp  next apex ({ref[0]:.10f}, {ref[1]:.10f})")
+    print(f"agreement            {abs(nxt.height - ref[0]):.1e} m, {abs(nxt.speed - ref[1]):.1e} m/s")
+
+    t_rm = median_time(lambda: return_map(p, apex, d, a), 2000)
+    t_ref = median_time(lambda: reference_return_map(p, apex, d, a), 50)
+    print(f"return_map median            {t_rm * 1e6:9.1f} us")
+    print(f"solve_ivp reference median   {t_ref * 1e6:9.1f} us")
+    print(f"speed-up (reference / runlab) {t_ref / t_rm:8.1f} x   (goal >= 10 x)")
+
+    # Reachable targets by construction: the next apexes of random commands.
+    rng = np.random.default_rng(0)
+    targets = []
+    while len(targets) < 200:
+        zeta, ang = rng.uniform(-0.1, 0.1), rng.uniform(1.10, 1.22)
+        try:
+            targets.append(return_map(p, apex, zeta * math.sqrt(p.mass * p.stiffness), ang))
+        except Exception:
+            continue
+    it = iter(targets * 10)
+    t_db = median_time(lambda: deadbeat_step(p, apex, next(it)), 400)
+    t_db_fixed = median_time(lambda: deadbeat_step(p, apex, ApexState(1.05, 4.5)), 400)
+    print(f"deadbeat_step median (200 random reachable targets)    {t_db * 1e3:6.3f} ms")
+    print(f"deadbeat_step median (1.0 m, 5 m/s -> 1.05 m, 4.5 m/s)  {t_db_fixed * 1e3:6.3f} ms"
+          "   (goal < 5 ms)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""Matplotlib figures and animations (never imported by models or controllers)."""
