@@ -70,6 +70,7 @@ class _Problem:
         self.hmax = options.max_step_scale * p.time_scale
         self.rtol, self.atol = options.rtol, options.atol
         self.nfev = 0
+        self.best: tuple[float, np.ndarray] | None = None  # best successful (norm, u)
         # Forward running uses the branch a <= pi/2 of sin(a) <= y0 / l0.
         ratio = apex.height / p.rest_length
         a_top = math.asin(ratio) if ratio < 1.0 else math.pi / 2 + 0.5
@@ -104,6 +105,9 @@ class _Problem:
         res = np.array(
             [(y1 - self.target.height) / self.y_scale, (v1 - self.target.speed) / self.v_scale]
         )
+        norm = float(np.linalg.norm(res))
+        if self.best is None or norm < self.best[0]:
+            self.best = (norm, np.array(u, dtype=float))
         return res, (y1, v1)
 
     def initial_guess(self) -> np.ndarray:
@@ -294,5 +298,13 @@ def _closest(prob: _Problem, u0: np.ndarray) -> np.ndarray:
 
     lo = [ZETA_BOUNDS[0], prob.a_bounds[0]]
     hi = [ZETA_BOUNDS[1], prob.a_bounds[1]]
-    sol = least_squares(fun, prob.clip(u0), bounds=(lo, hi), diff_step=1e-6, max_nfev=200)
-    return sol.x
+    if prob.best is None:
+        # Nothing has succeeded yet: a coarse grid finds a valid start if one exists.
+        for z in np.linspace(lo[0], hi[0], 9):
+            for a in np.linspace(lo[1], hi[1], 11):
+                prob.evaluate(np.array([z, a]))
+        if prob.best is not None:
+            u0 = prob.best[1]
+    least_squares(fun, prob.clip(u0), bounds=(lo, hi), diff_step=1e-6, max_nfev=200)
+    # The best successful step seen, so that the closest command is a valid step if any is.
+    return prob.best[1] if prob.best is not None else prob.clip(u0)

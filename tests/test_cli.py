@@ -1,0 +1,74 @@
+"""The runlab CLI: outputs, JSON, and one-line errors with a non-zero exit."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from runlab.cli import main
+
+
+def test_slip_run_json_and_files(tmp_path, capsys):
+    rc = main(["slip", "run", "--height", "1.05", "--speed", "4.5", "--steps", "3",
+               "--out", str(tmp_path), "--json"])  # fmt: skip
+    assert rc == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["steps_completed"] == 3
+    assert summary["apex_height_m"][-1] == pytest.approx(1.05, rel=1e-9)
+    assert (tmp_path / "slip_run.png").stat().st_size > 10_000
+    assert json.loads((tmp_path / "slip_run.json").read_text())["steps_completed"] == 3
+
+
+def test_slip_run_schedule_file(tmp_path, capsys):
+    f = tmp_path / "s.toml"
+    f.write_text("[[segment]]\nsteps = 2\nheight = 0.85\nspeed = 1.0\nramp = true\n")
+    rc = main(["slip", "run", "--model", "robot", "--schedule", str(f), "--no-plot",
+               "--out", str(tmp_path), "--json"])  # fmt: skip
+    assert rc == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["target_speed_m_per_s"] == pytest.approx([0.5, 1.0])
+    assert summary["apex_speed_m_per_s"][-1] == pytest.approx(1.0, abs=1e-9)
+
+
+def test_slip_gait_json(capsys):
+    assert main(["slip", "gait", "--angle-deg", "68", "--json"]) == 0
+    gaits = json.loads(capsys.readouterr().out)["gaits"]
+    assert any(g["stable"] for g in gaits)
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["slip", "run", "--mass", "-3"], "SlipParams.mass"),
+        (["slip", "run", "--steps", "0"], "--steps"),
+        (["slip", "run", "--speed", "nan"], "--speed"),
+        (["slip", "run", "--schedule", "/nonexistent.toml"], "schedule"),
+        (["slip", "run", "--model", "cat"], "--model"),
+        (["slip", "run", "--height", "-1"], "ApexState.height"),
+    ],
+)
+def test_bad_input_is_one_line_nonzero(argv, needle, tmp_path):
+    proc = subprocess.run(
+        [sys.executable, "-m", "runlab.cli", *argv, "--out", str(tmp_path)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("runlab: error:")
+    assert needle in lines[0]
+    assert "Traceback" not in proc.stderr
+
+
+def test_unreachable_target_warns(tmp_path, capsys):
+    rc = main(["slip", "run", "--height", "0.1", "--speed", "5.0", "--steps", "1",
+               "--no-plot", "--out", str(tmp_path)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 0
+    assert "unreachable" in err
+    rc = main(["slip", "run", "--height", "0.1", "--speed", "5.0", "--steps", "1",
+               "--no-plot", "--strict", "--out", str(tmp_path)])  # fmt: skip
+    assert rc == 1
