@@ -68,7 +68,8 @@ def main() -> None:
     print(f"# SLIP benchmarks (human model, apex 1.0 m at 5.0 m/s), pid {os.getpid()}")
     print(f"return_map           next apex ({nxt.height:.10f}, {nxt.speed:.10f})")
     print(f"reference solve_ivp  next apex ({ref[0]:.10f}, {ref[1]:.10f})")
-    print(f"agreement            {abs(nxt.height - ref[0]):.1e} m, {abs(nxt.speed - ref[1]):.1e} m/s")
+    dh, dv = abs(nxt.height - ref[0]), abs(nxt.speed - ref[1])
+    print(f"agreement            {dh:.1e} m, {dv:.1e} m/s")
 
     t_rm = median_time(lambda: return_map(p, apex, d, a), 2000)
     t_ref = median_time(lambda: reference_return_map(p, apex, d, a), 50)

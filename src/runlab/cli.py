@@ -256,7 +256,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help="apex speed fixing the energy [m/s] [default: 5.0]")  # fmt: skip
     gait.add_argument("--angle-deg", type=_finite("--angle-deg"), nargs="+",
                       default=[67.0, 68.0, 69.0],
-                      help="touchdown angles from the ground [deg] [default: 67 68 69]")  # fmt: skip
+                      help="touchdown angles from the ground [deg] [default: 67 68 69]",
+                      )  # fmt: skip
     gait.add_argument("--json", action="store_true", help="print JSON")
     gait.set_defaults(func=_cmd_slip_gait)
     return ap

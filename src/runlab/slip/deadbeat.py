@@ -5,7 +5,9 @@ next apex equals the target: ``(d, a) = argmin ||Z_d - R(Z_i)||``. With two unkn
 two targets this is a square root-finding problem through the exact return map, solved
 here by a damped Newton method with finite-difference Jacobians, started from an
 energy-based guess, with a multi-start fallback and, for unreachable targets, a bounded
-least-squares search for the closest command.
+least-squares search for the closest command. Starts, in order: the caller's guess (e.g. the
+previous step's command), the energy-based guess, a fan of angles around it, and the three
+best points of a coarse grid over the whole command box.
 """
 
 from __future__ import annotations
@@ -267,17 +269,25 @@ def deadbeat_step(
     lo, hi = prob.a_bounds
     for a in np.linspace(max(lo, u0[1] - 0.35), min(hi, u0[1] + 0.35), 8):
         starts.append(np.array([u0[0], a]))
-    best_u, best_norm = None, math.inf
     for u_start in starts:
         u, res = _newton(prob, u_start, tol, max_iter)
-        if res is None:
-            continue
-        norm = float(np.max(np.abs(res)))
-        if norm < tol:
+        if res is not None and np.max(np.abs(res)) < tol:
             return _command(prob, u, exact=True)
-        if norm < best_norm:
-            best_u, best_norm = u, norm
-    closest = _closest(prob, best_u if best_u is not None else u0)
+    # Second stage: Newton from the best points of a coarse grid over the whole box.
+    grid = []
+    for z in np.linspace(*ZETA_BOUNDS, 9):
+        for a in np.linspace(lo, hi, 11):
+            res, _ = prob.evaluate(np.array([z, a]))
+            if res is not None:
+                grid.append((float(np.linalg.norm(res)), z, a))
+    for _, z, a in sorted(grid)[:3]:
+        u, res = _newton(prob, np.array([z, a]), tol, max_iter)
+        if res is not None and np.max(np.abs(res)) < tol:
+            return _command(prob, u, exact=True)
+    closest = _closest(prob, prob.best[1] if prob.best is not None else u0)
+    res, _ = prob.evaluate(closest)
+    if res is not None and np.max(np.abs(res)) < tol:
+        return _command(prob, closest, exact=True)
     cmd = _command(prob, closest, exact=False)
     if strict:
         raise UnreachableTarget(
@@ -298,13 +308,6 @@ def _closest(prob: _Problem, u0: np.ndarray) -> np.ndarray:
 
     lo = [ZETA_BOUNDS[0], prob.a_bounds[0]]
     hi = [ZETA_BOUNDS[1], prob.a_bounds[1]]
-    if prob.best is None:
-        # Nothing has succeeded yet: a coarse grid finds a valid start if one exists.
-        for z in np.linspace(lo[0], hi[0], 9):
-            for a in np.linspace(lo[1], hi[1], 11):
-                prob.evaluate(np.array([z, a]))
-        if prob.best is not None:
-            u0 = prob.best[1]
     least_squares(fun, prob.clip(u0), bounds=(lo, hi), diff_step=1e-6, max_nfev=200)
     # The best successful step seen, so that the closest command is a valid step if any is.
     return prob.best[1] if prob.best is not None else prob.clip(u0)

@@ -226,7 +226,7 @@ class SlipStep:
         if np.any(~np.isfinite(t)) or np.any(t < -1e-12) or np.any(t > self.t_apex + 1e-12):
             raise InvalidParameter("t", "outside [0, t_apex]", f"in [0, {self.t_apex:.6g}] [s]")
         g = self.params.gravity
-        shape = t.shape + (2,)
+        shape = (*t.shape, 2)
         pos, vel, acc = np.empty(shape), np.empty(shape), np.empty(shape)
         ts = np.atleast_1d(t)
         P, V, A = pos.reshape(-1, 2), vel.reshape(-1, 2), acc.reshape(-1, 2)

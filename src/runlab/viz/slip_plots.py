@@ -35,7 +35,7 @@ def plot_run(run: SlipRun, title: str = "") -> plt.Figure:
         ax_path.plot(pos[st, 0], pos[st, 1], color="tab:red", lw=1.8,
                      label="stance" if k == 0 else None)  # fmt: skip
         idx = np.flatnonzero(st)
-        for j in idx[:: max(1, len(idx) // 4)].tolist() + [idx[-1]]:
+        for j in [*idx[::max(1, len(idx) // 4)].tolist(), idx[-1]]:
             ax_path.plot([step.foot_x, pos[j, 0]], [0.0, pos[j, 1]], color="0.55", lw=0.8)
         ax_path.plot(step.foot_x, 0.0, "k^", ms=4)
         ax_force.plot(t0 + smp["t"], smp["leg_force"] / 1e3, color="tab:red", lw=1.0)
