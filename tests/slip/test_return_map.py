@@ -69,11 +69,14 @@ class RefStance:
         return np.array([vx, vy, f * x / (p.mass * r), f * y / (p.mass * r) - p.gravity])
 
 
-def ref_stance(p: SlipParams, s0: np.ndarray, d: float, t_end: float | None = None) -> RefStance:
+def ref_stance(
+    p: SlipParams, s0: np.ndarray, d: float, t_end: float | None = None, terminal: bool = True
+) -> RefStance:
     """Stance from foot-relative touchdown state ``s0`` with SciPy DOP853 (rtol = atol = 1e-12).
 
     Liftoff is the first falling zero of F after a short blind interval (F(0) = 0 is the
     touchdown itself); a terminal event on ``y = 0`` marks the COM reaching the ground.
+    With ``terminal=False`` the integration runs on past liftoff to ``t_end``.
     """
     m, k, l0, g = p.mass, p.stiffness, p.rest_length, p.gravity
     rdot_td = float((s0[0] * s0[2] + s0[1] * s0[3]) / math.hypot(s0[0], s0[1]))
@@ -94,7 +97,7 @@ def ref_stance(p: SlipParams, s0: np.ndarray, d: float, t_end: float | None = No
         r = math.hypot(x, y)
         return -k * (r - l0) - d * ((x * vx + y * vy) / r - rdot_td)
 
-    liftoff.terminal = True
+    liftoff.terminal = terminal
     liftoff.direction = -1
 
     def ground(t, z):
@@ -121,9 +124,8 @@ def ref_stance(p: SlipParams, s0: np.ndarray, d: float, t_end: float | None = No
     return RefStance(sol=sol, rdot_td=rdot_td, t_lo=t_lo, z_lo=z_lo, p=p, d=d)
 
 
-def bisect_liftoff(ref: RefStance, t_lo_guess: float, iters: int = 80) -> float:
-    """Plain bisection of F(t) = 0 on the reference's dense solution."""
-    lo, hi = 0.8 * t_lo_guess, min(1.2 * t_lo_guess, ref.sol.t[-1])
+def bisect_liftoff(ref: RefStance, lo: float, hi: float, iters: int = 80) -> float:
+    """Plain bisection of F(t) = 0 on the reference's dense solution, in [lo, hi]."""
     assert ref.force_at(lo) > 0.0 > ref.force_at(hi)
     for _ in range(iters):
         mid = 0.5 * (lo + hi)
@@ -210,9 +212,7 @@ def test_damper_work_matches_independent_integral(case: str, d: float) -> None:
 # --- events ---------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize(
-    ("case", "d"), [("human-1m-5ms", 0.0), ("robot-0.8m-2ms", 0.0), *DAMPED]
-)
+@pytest.mark.parametrize(("case", "d"), [("human-1m-5ms", 0.0), ("robot-0.8m-2ms", 0.0), *DAMPED])
 def test_event_times_match_independent_bisection(case: str, d: float) -> None:
     p, apex, a = CASES[case]
     x0 = 2.5
@@ -224,21 +224,20 @@ def test_event_times_match_independent_bisection(case: str, d: float) -> None:
     assert step.t_touchdown == pytest.approx(t_td, abs=1e-12, rel=0)
     s_td = ref_touchdown(p, apex, a)
     assert step.foot_x == pytest.approx(x0 + apex.speed * t_td + l0 * math.cos(a), abs=1e-12)
-    np.testing.assert_allclose(
-        step.touchdown_state, s_td + [step.foot_x, 0, 0, 0], rtol=0, atol=1e-12
-    )
+    shift = np.array([step.foot_x, 0.0, 0.0, 0.0])
+    np.testing.assert_allclose(step.touchdown_state, s_td + shift, rtol=0, atol=1e-12)
     assert step.rdot_td == pytest.approx(
         -math.cos(a) * apex.speed + math.sin(a) * s_td[3], abs=1e-12
     )
 
     # Liftoff: bisection of F(t) = 0 on the reference dense solution.
-    ref = ref_stance(p, s_td, d)
-    t_lo = bisect_liftoff(ref, ref.t_lo)
+    t_guess = ref_stance(p, s_td, d).t_lo
+    ref = ref_stance(p, s_td, d, t_end=1.3 * t_guess, terminal=False)
+    assert ref.sol.t[-1] == 1.3 * t_guess
+    t_lo = bisect_liftoff(ref, 0.7 * t_guess, 1.3 * t_guess)
     assert step.t_liftoff - step.t_touchdown == pytest.approx(t_lo, abs=1e-9, rel=0)
-    np.testing.assert_allclose(
-        step.liftoff_state, ref.sol.sol(t_lo)[:4] + [step.foot_x, 0, 0, 0], rtol=0, atol=1e-9
-    )
-    f_lo = leg_force(p, step.liftoff_state - [step.foot_x, 0, 0, 0], d, step.rdot_td)
+    np.testing.assert_allclose(step.liftoff_state, ref.sol.sol(t_lo)[:4] + shift, rtol=0, atol=1e-9)
+    f_lo = leg_force(p, step.liftoff_state - shift, d, step.rdot_td)
     assert abs(f_lo) < 1e-6 * p.stiffness * p.rest_length
 
     # Next apex: ballistic rise from the reference liftoff state.
@@ -261,9 +260,7 @@ def test_event_times_match_independent_bisection(case: str, d: float) -> None:
     [StanceOptions(rtol=1e-13, atol=1e-14), StanceOptions(max_step_scale=0.005)],
     ids=["tight-tol", "small-steps"],
 )
-@pytest.mark.parametrize(
-    ("case", "d"), [("human-1m-5ms", 0.0), ("robot-0.8m-2ms", 0.0), *DAMPED]
-)
+@pytest.mark.parametrize(("case", "d"), [("human-1m-5ms", 0.0), ("robot-0.8m-2ms", 0.0), *DAMPED])
 def test_return_map_independent_of_integrator_options(case, d, options) -> None:
     p, apex, a = CASES[case]
     base = return_map(p, apex, d, a)
@@ -272,9 +269,7 @@ def test_return_map_independent_of_integrator_options(case, d, options) -> None:
     assert fine.speed == pytest.approx(base.speed, rel=1e-8)
 
 
-@pytest.mark.parametrize(
-    ("case", "d"), [("human-1m-5ms", 0.0), ("robot-0.8m-2ms", 0.0), *DAMPED]
-)
+@pytest.mark.parametrize(("case", "d"), [("human-1m-5ms", 0.0), ("robot-0.8m-2ms", 0.0), *DAMPED])
 def test_return_map_equals_simulate_step_exactly(case: str, d: float) -> None:
     p, apex, a = CASES[case]
     r = return_map(p, apex, d, a)
@@ -340,7 +335,7 @@ def test_com_state_continuous_at_touchdown_and_liftoff(case: str, d: float) -> N
         pos, vel, acc = step.com_state(np.array([t_ev - eps, t_ev, t_ev + eps]))
         np.testing.assert_allclose(pos[1], s_ev[:2], rtol=0, atol=1e-10)
         np.testing.assert_allclose(vel[1], s_ev[2:], rtol=0, atol=1e-8)
-        np.testing.assert_allclose(pos, np.tile(s_ev[:2], (3, 1)), rtol=0, atol=1e-7 * eps * 1e2)
+        np.testing.assert_allclose(pos, np.tile(s_ev[:2], (3, 1)), rtol=0, atol=10 * eps)
         np.testing.assert_allclose(vel, np.tile(s_ev[2:], (3, 1)), rtol=0, atol=1e-6)
         # F = 0 at both events, so the acceleration is continuous too: (0, -g).
         np.testing.assert_allclose(acc, np.tile([0.0, -p.gravity], (3, 1)), rtol=0, atol=1e-3)
@@ -421,7 +416,7 @@ def test_failure_reasons_agree_with_reference_physics() -> None:
     p, apex, d, a, _ = FAILURES["overdamped-vertical"]
     ref = ref_stance(p, ref_touchdown(p, apex, a), d)
     assert ref.t_lo is None and ref.sol.status == 0
-    assert np.all(ref.force(ref.sol.y) [..., 1:] > 0)
+    assert np.all(ref.force(ref.sol.y)[1:] > 0)
     # speed_reversal: liftoff rising, with negative forward speed.
     p, apex, d, a, _ = FAILURES["reversal"]
     ref = ref_stance(p, ref_touchdown(p, apex, a), d)

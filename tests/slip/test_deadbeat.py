@@ -1,0 +1,284 @@
+"""Shifted-damping dead-beat policy (Secer & Cinar Eq. 5; READING-NOTES item 2).
+
+Targets are reachable by construction, independently of the solver: a start apex and a
+command ``(d, a)`` are drawn, and the target is the return map of that command. The solver
+then has to find *a* command (not necessarily the drawn one) that reaches the target in
+one step, which is checked by re-running the return map.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+from scipy.integrate import solve_ivp
+
+from runlab.errors import InvalidParameter, RunlabError, UnreachableTarget
+from runlab.slip import ApexState, SlipParams, StepFailure, return_map
+from runlab.slip.deadbeat import MIN_ANGLE, ZETA_BOUNDS, DeadbeatCommand, deadbeat_step
+
+HUMAN = SlipParams.human()
+ROBOT = SlipParams.robot()
+
+# Operating ranges (brief; Secer & Cinar Fig. 5 for the robot).
+RANGES = {
+    "human": (HUMAN, (0.8, 1.3), (0.0, 6.0)),
+    "robot": (ROBOT, (0.72, 0.9), (0.0, 4.0)),
+}
+ZETA = (-0.25, 0.25)  # drawn damping d / sqrt(k m) (critical damping is 2)
+ANGLE_SPREAD = 0.15  # drawn angle: +-0.15 rad around a symmetric-stance angle
+
+
+def plausible_angle(p: SlipParams, y0: float, v0: float, frac: float) -> float | None:
+    """A touchdown angle within ANGLE_SPREAD of the symmetric-stance angle for speed v0.
+
+    Symmetric stance puts the foot half a stance ahead, ``l0 cos(a) = v T_st / 2`` with the
+    vertical spring-mass stance time ``T_st = pi sqrt(m/k)``. The angle must let the foot
+    touch down below the apex (``l0 sin(a) < y0``). ``frac`` in [0, 1] picks the angle.
+    """
+    t_st = math.pi * math.sqrt(p.mass / p.stiffness)
+    a_sym = math.acos(min(0.95, v0 * t_st / (2 * p.rest_length)))
+    lo, hi = a_sym - ANGLE_SPREAD, a_sym + ANGLE_SPREAD
+    ratio = y0 / p.rest_length
+    if ratio < 1.0:
+        hi = min(hi, math.asin(ratio) - 1e-6)
+    if hi <= lo:
+        return None
+    return lo + frac * (hi - lo)
+
+
+def reachable_case(p, hr, vr, y0, v0, zeta, frac):
+    """(start, target, drawn command) or None if the drawn step fails or leaves the ranges."""
+    a = plausible_angle(p, y0, v0, frac)
+    if a is None:
+        return None
+    start = ApexState(y0, v0)
+    d = zeta * math.sqrt(p.stiffness * p.mass)
+    try:
+        target = return_map(p, start, d, a)
+    except StepFailure:
+        return None
+    if not (hr[0] <= target.height <= hr[1] and vr[0] <= target.speed <= vr[1]):
+        return None
+    return start, target, (d, a)
+
+
+def check_reaches(p: SlipParams, start: ApexState, target: ApexState) -> DeadbeatCommand:
+    cmd = deadbeat_step(p, start, target)
+    assert cmd.exact is True
+    reached = return_map(p, start, cmd.damping, cmd.touchdown_angle)
+    assert reached.height == pytest.approx(target.height, rel=1e-6, abs=0)
+    assert reached.speed == pytest.approx(target.speed, rel=1e-6, abs=1e-6)
+    # The prediction is the plant's own return map, and the residual is its error.
+    assert cmd.predicted == reached
+    assert cmd.residual[0] == pytest.approx(reached.height - target.height, abs=1e-15)
+    assert cmd.residual[1] == pytest.approx(reached.speed - target.speed, abs=1e-15)
+    return cmd
+
+
+unit = st.floats(0.0, 1.0)
+HYP = settings(
+    max_examples=200,
+    derandomize=True,
+    deadline=None,
+)
+
+
+@HYP
+@given(
+    y0=st.floats(*RANGES["human"][1]),
+    v0=st.floats(*RANGES["human"][2]),
+    zeta=st.floats(*ZETA),
+    frac=unit,
+)
+def test_deadbeat_one_step_human(y0, v0, zeta, frac) -> None:
+    p, hr, vr = RANGES["human"]
+    case = reachable_case(p, hr, vr, y0, v0, zeta, frac)
+    assume(case is not None)
+    start, target, _ = case
+    check_reaches(p, start, target)
+
+
+@HYP
+@given(
+    y0=st.floats(*RANGES["robot"][1]),
+    v0=st.floats(*RANGES["robot"][2]),
+    zeta=st.floats(*ZETA),
+    frac=unit,
+)
+def test_deadbeat_one_step_robot(y0, v0, zeta, frac) -> None:
+    p, hr, vr = RANGES["robot"]
+    case = reachable_case(p, hr, vr, y0, v0, zeta, frac)
+    assume(case is not None)
+    start, target, _ = case
+    check_reaches(p, start, target)
+
+
+# Reachable targets that the first dead-beat solver (commit 90be128) declared unreachable:
+# its energy-based damping guess made every start's step fail (or Newton stalled in a local
+# minimum), and the angle fan reused that damping. (start height, start speed, zeta, angle).
+REGRESSIONS = [
+    (1.0, 1.0, 0.25, 1.32),  # shrunk by hypothesis: target ~ (0.983 m, 0.353 m/s)
+    (0.9999537059474017, 0.871389860257413, 0.04466982788943685, 1.469867516227752),
+    (1.0007206475483084, 0.17176126767880273, -0.05100483852873177, 1.544153747894444),
+    (0.9785215776889206, 1.6479209368769978, 0.0920688093401611, 1.3235418834006814),
+    (0.9645073025779322, 1.609209225759876, -0.12445400785502514, 1.2124299172940218),
+    (1.002275919910764, 1.191078267055532, -0.24554817262852685, 1.2901661929934254),
+    (0.9811539752422846, 2.504688673226279, 0.024845990178098742, 1.0563068327702787),
+]
+
+
+@pytest.mark.parametrize(("y0", "v0", "zeta", "a"), REGRESSIONS)
+def test_deadbeat_low_speed_regressions(y0, v0, zeta, a) -> None:
+    p = HUMAN
+    start = ApexState(y0, v0)
+    target = return_map(p, start, zeta * math.sqrt(p.stiffness * p.mass), a)
+    check_reaches(p, start, target)
+
+
+def test_deadbeat_hop_in_place() -> None:
+    """Zero speed to zero speed needs a vertical leg; only the height changes."""
+    for p, y0, y1 in [(HUMAN, 1.05, 1.15), (ROBOT, 0.9, 0.8), (ROBOT, 0.72, 0.75)]:
+        cmd = check_reaches(p, ApexState(y0, 0.0), ApexState(y1, 0.0))
+        assert cmd.touchdown_angle == pytest.approx(math.pi / 2, abs=1e-6)
+        # Energy goes up with negative damping and down with positive damping.
+        assert math.copysign(1.0, cmd.damping) == -math.copysign(1.0, y1 - y0)
+
+
+def test_deadbeat_steady_state_is_a_periodic_gait_command() -> None:
+    """Holding an apex state with d = 0 is a periodic gait of the conservative SLIP."""
+    p = HUMAN
+    apex = ApexState(1.0, 5.0)
+    cmd = check_reaches(p, apex, apex)
+    nxt = return_map(p, apex, cmd.damping, cmd.touchdown_angle)
+    assert nxt.height == pytest.approx(1.0, rel=1e-9)
+    # The lost spring energy at liftoff is zero only with d = 0, and energy is conserved.
+    assert abs(cmd.damping) < 1e-6 * math.sqrt(p.stiffness * p.mass)
+
+
+def test_deadbeat_with_guess_of_a_solution_returns_it() -> None:
+    p = HUMAN
+    start = ApexState(1.0, 5.0)
+    d, a = 120.0, 1.15
+    target = return_map(p, start, d, a)
+    cmd = deadbeat_step(p, start, target, guess=(d, a))
+    assert cmd.exact
+    assert cmd.damping == pytest.approx(d, rel=1e-6)
+    assert cmd.touchdown_angle == pytest.approx(a, abs=1e-8)
+
+
+def test_deadbeat_backward_running_mirrors_forward() -> None:
+    p = HUMAN
+    start, target = ApexState(1.0, 4.0), ApexState(1.05, 4.3)
+    fwd = check_reaches(p, start, target)
+    bwd = check_reaches(p, ApexState(1.0, -4.0), ApexState(1.05, -4.3))
+    # Mirrored motion needs the mirrored leg: a -> pi - a, same damping.
+    ref = return_map(p, ApexState(1.0, -4.0), fwd.damping, math.pi - fwd.touchdown_angle)
+    assert ref.height == pytest.approx(1.05, rel=1e-8)
+    assert ref.speed == pytest.approx(-4.3, rel=1e-8)
+    assert bwd.touchdown_angle > math.pi / 2
+
+
+# --- unreachable targets --------------------------------------------------------------------
+
+
+# From 1 m / 5 m/s, an apex 0.3 m above the ground is out of reach of every command in the
+# solver's box (|d| <= 4 sqrt(k m), forward angles): a brute-force grid over the box never
+# gets below about 0.53 m. (The brief's example, 3.0 m / 0.5 m/s, IS reachable: a flat leg
+# with slight negative damping vaults the mass up; the solver finds it, checked in
+# test_high_vault_target_is_reachable.)
+UNREACHABLE = (ApexState(1.0, 5.0), ApexState(0.3, 5.0))
+
+
+def test_unreachable_target_is_out_of_reach_on_a_grid() -> None:
+    p = HUMAN
+    start, target = UNREACHABLE
+    ds = math.sqrt(p.stiffness * p.mass)
+    lowest = math.inf
+    for zeta in np.linspace(*ZETA_BOUNDS, 41):
+        for a in np.linspace(MIN_ANGLE, math.pi / 2 + 0.5, 41):
+            try:
+                lowest = min(lowest, return_map(p, start, zeta * ds, a).height)
+            except StepFailure:
+                continue
+    assert lowest > target.height + 0.2
+
+
+def test_unreachable_target_strict_raises_with_closest() -> None:
+    p = HUMAN
+    start, target = UNREACHABLE
+    with pytest.raises(UnreachableTarget) as info:
+        deadbeat_step(p, start, target)
+    err = info.value
+    assert isinstance(err, StepFailure) and isinstance(err, RunlabError)
+    assert err.reason == "unreachable_target"
+    closest = err.closest
+    assert isinstance(closest, DeadbeatCommand)
+    assert closest.exact is False
+    # The closest command is a real, valid step whose prediction is the return map.
+    assert closest.predicted is not None
+    reached = return_map(p, start, closest.damping, closest.touchdown_angle)
+    assert closest.predicted == reached
+    assert closest.residual == pytest.approx(
+        (reached.height - target.height, reached.speed - target.speed), abs=1e-12
+    )
+    assert closest.residual[0] > 0.2
+
+    cmd = deadbeat_step(p, start, target, strict=False)
+    assert cmd.exact is False
+    assert cmd.predicted is not None
+    assert cmd.damping == pytest.approx(closest.damping)
+    assert cmd.touchdown_angle == pytest.approx(closest.touchdown_angle)
+
+
+def test_high_vault_target_is_reachable() -> None:
+    """1 m / 5 m/s to 3 m / 0.5 m/s: reachable, confirmed with an independent integration."""
+    p = HUMAN
+    start, target = ApexState(1.0, 5.0), ApexState(3.0, 0.5)
+    cmd = check_reaches(p, start, target)
+
+    m, k, l0, g, d, a = (
+        p.mass,
+        p.stiffness,
+        p.rest_length,
+        p.gravity,
+        cmd.damping,
+        cmd.touchdown_angle,
+    )
+    s0 = [
+        -l0 * math.cos(a),
+        l0 * math.sin(a),
+        start.speed,
+        -math.sqrt(2 * g * (1.0 - l0 * math.sin(a))),
+    ]
+    rdot_td = (s0[0] * s0[2] + s0[1] * s0[3]) / l0
+
+    def force(z):
+        r = math.hypot(z[0], z[1])
+        return -k * (r - l0) - d * ((z[0] * z[2] + z[1] * z[3]) / r - rdot_td), r
+
+    def fun(t, z):
+        f, r = force(z)
+        return [z[2], z[3], f * z[0] / (m * r), f * z[1] / (m * r) - g]
+
+    def liftoff(t, z):
+        return force(z)[0] if t > 1e-4 else 1.0
+
+    liftoff.terminal, liftoff.direction = True, -1
+    sol = solve_ivp(fun, (0, 2.0), s0, method="DOP853", rtol=1e-12, atol=1e-12, events=liftoff)
+    z = sol.y_events[0][0]
+    assert z[1] + z[3] ** 2 / (2 * g) == pytest.approx(3.0, rel=1e-8)
+    assert z[2] == pytest.approx(0.5, rel=1e-8)
+
+
+def test_deadbeat_rejects_speed_reversal_target_and_bad_tol() -> None:
+    with pytest.raises(InvalidParameter) as info:
+        deadbeat_step(HUMAN, ApexState(1.0, 2.0), ApexState(1.0, -1.0))
+    assert info.value.name == "target.speed"
+    for tol in (0.0, -1.0, math.nan, math.inf):
+        with pytest.raises(InvalidParameter) as info:
+            deadbeat_step(HUMAN, ApexState(1.0, 2.0), ApexState(1.0, 2.0), tol=tol)
+        assert info.value.name == "tol"
