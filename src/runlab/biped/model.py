@@ -215,7 +215,8 @@ class PlanarBiped:
         for leg, fid in enumerate(self._foot_frames):
             feet[leg] = d.oMf[fid].translation[:2]
             Jf[leg] = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:2] @ G
-            dJf[leg] = pin.getFrameClassicalAcceleration(m, d, fid, pin.LOCAL_WORLD_ALIGNED).linear[:2]
+            acc = pin.getFrameClassicalAcceleration(m, d, fid, pin.LOCAL_WORLD_ALIGNED)
+            dJf[leg] = acc.linear[:2]
         out["feet"], out["Jfeet"], out["dJfeet_v"] = feet, Jf, dJf
         pin.centerOfMass(m, d, qt, vt, np.zeros(m.nv))
         out["dJcom_v"] = d.acom[0][:2].copy()
