@@ -1,0 +1,337 @@
+"""Hybrid simulation of the planar biped: flight, stance, impacts, zero-order-hold control.
+
+Modes: flight (both feet free, Eq. 9) or stance on one foot (pinned, Eqs. 7-8). Each control
+tick holds the torque constant (zero-order hold) over ``dt``, integrated with classical
+Runge-Kutta 4 in ``substeps`` steps. Events are located inside a step by an Illinois
+search on the step length of a single RK4 step (to 1e-10 s):
+
+- touchdown: a foot in flight reaches ``y = 0`` moving down; the plastic impact map
+  (Eq. 10) resets the velocity and that foot becomes the stance foot;
+- liftoff: the normal force of the stance foot crosses zero (unilateral contact);
+- apex: the COM vertical velocity crosses zero in flight (recorded, nothing changes);
+- swing strike: the swing foot reaches the ground during stance (a failure).
+
+Failures stop the run with the reason, the time and the state: ``pitch_limit``
+(``|th| > 45 deg``), ``hip_too_low``, ``foot_below_ground``, ``leg_singular`` (``a - b``
+near 0 or pi), ``non_finite_state``, ``friction_exceeded``, ``swing_strike`` and those of the
+controller.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from runlab.biped.contact import flight_acceleration, impact_map, stance_acceleration
+from runlab.biped.model import LEG_JOINTS, NQ, TH, PlanarBiped, Y, check_state
+from runlab.errors import InvalidParameter, StepFailure
+from runlab.parameters import param, validate
+
+FLIGHT = -1
+
+
+@dataclass(frozen=True)
+class SimOptions:
+    """Options of the hybrid simulation.
+
+    Attributes
+    ----------
+    dt : float
+        Control period (zero-order hold) [s]; default 1 kHz.
+    substeps : int
+        RK4 steps per control period.
+    friction : float
+        Friction coefficient ``mu``; ``|lambda_x| / lambda_y > mu`` is a failure [-].
+    max_pitch : float
+        ``|th|`` beyond this is a failure [rad] (45 deg).
+    min_hip_height : float
+        Hip below this height is a failure [m].
+    leg_margin : float
+        ``a - b`` within this of 0 (extended) or pi (folded) is a failure [rad].
+    """
+
+    dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)
+    substeps: int = 1
+    friction: float = param(1.0, unit="-", lo=0.0, lo_open=True)
+    max_pitch: float = param(math.radians(45.0), unit="rad", lo=0.0, hi=math.pi, lo_open=True)
+    min_hip_height: float = param(0.15, unit="m", lo=0.0)
+    leg_margin: float = param(0.03, unit="rad", lo=0.0, hi=0.5)
+
+    def __post_init__(self) -> None:
+        validate(self)
+        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or not (
+            1 <= self.substeps <= 100
+        ):
+            raise InvalidParameter("SimOptions.substeps", self.substeps, "an integer in [1, 100]")
+
+
+@dataclass
+class BipedResult:
+    """Time series and events of a biped simulation (one row per control tick)."""
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    force: np.ndarray  # ground force on the stance foot [N], zero in flight
+    mode: np.ndarray  # -1 flight, else the stance leg
+    events: list[tuple[float, str, int]] = field(default_factory=list)
+    apexes: list[dict] = field(default_factory=list)
+    failure: str | None = None
+    failure_message: str | None = None
+    failure_time: float | None = None
+    failure_state: np.ndarray | None = None
+    wall_time_s: float = 0.0
+    max_constraint_drift: float = 0.0
+
+    @property
+    def fell(self) -> bool:
+        return self.failure is not None
+
+    @property
+    def sim_time_s(self) -> float:
+        return float(self.t[-1]) if len(self.t) else 0.0
+
+    @property
+    def friction_ratio(self) -> np.ndarray:
+        """``|lambda_x| / lambda_y`` per tick in stance (NaN in flight or near zero load)."""
+        fy = self.force[:, 1]
+        out = np.full(len(fy), np.nan)
+        ok = (self.mode >= 0) & (fy > 1e-6)
+        out[ok] = np.abs(self.force[ok, 0]) / fy[ok]
+        return out
+
+
+class _Plant:
+    """Mode-dependent dynamics and event functions on (q, v) with a held torque."""
+
+    def __init__(self, robot: PlanarBiped) -> None:
+        self.robot = robot
+
+    def accel(self, q, v, tau, mode):
+        M, h, J, dJv = self.robot.dynamics_terms(q, v, None if mode == FLIGHT else mode)
+        if mode == FLIGHT:
+            return flight_acceleration(M, h, tau), None
+        return stance_acceleration(M, h, J, dJv, tau)
+
+    def rk4(self, q, v, h, tau, mode):
+        a1, _ = self.accel(q, v, tau, mode)
+        q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
+        a2, _ = self.accel(q2, v2, tau, mode)
+        q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
+        a3, _ = self.accel(q3, v3, tau, mode)
+        q4, v4 = q + h * v3, v + h * a3
+        a4, _ = self.accel(q4, v4, tau, mode)
+        qn = q + h / 6.0 * (v + 2 * v2 + 2 * v3 + v4)
+        vn = v + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+        return qn, vn
+
+    def events(self, q, v, tau, mode) -> dict[str, float]:
+        """Event functions; each event fires when its value goes from > 0 to <= 0."""
+        r = self.robot
+        if mode == FLIGHT:
+            out = {f"touchdown{leg}": r.foot_position(q, leg)[1] for leg in (0, 1)}
+            out["apex"] = r.com_velocity(q, v)[1]
+            return out
+        _, lam = self.accel(q, v, tau, mode)
+        swing = 1 - mode
+        return {"liftoff": lam[1], f"strike{swing}": r.foot_position(q, swing)[1]}
+
+
+def _locate(plant: _Plant, q, v, tau, mode, h, key, g0, g1):
+    """Illinois search for the step length at which event ``key`` crosses zero."""
+    lo, hi, flo, fhi = 0.0, h, g0, g1
+    side = 0
+    for _ in range(60):
+        hm = (lo * fhi - hi * flo) / (fhi - flo)
+        if not (lo < hm < hi):
+            hm = 0.5 * (lo + hi)
+        qm, vm = plant.rk4(q, v, hm, tau, mode)
+        fm = plant.events(qm, vm, tau, mode)[key]
+        if fm > 0:
+            lo, flo = hm, fm
+            if side == 1:
+                fhi *= 0.5
+            side = 1
+        else:
+            hi, fhi = hm, fm
+            if side == -1:
+                flo *= 0.5
+            side = -1
+        if hi - lo < 1e-10:
+            break
+    return hi
+
+
+def simulate(
+    robot: PlanarBiped,
+    controller,
+    q0: np.ndarray,
+    v0: np.ndarray,
+    t_end: float,
+    *,
+    options: SimOptions | None = None,
+    stop: Callable[[], bool] | None = None,
+    progress: Callable[[float], None] | None = None,
+) -> BipedResult:
+    """Simulate the biped in closed loop from a flight state.
+
+    Parameters
+    ----------
+    robot
+        The plant.
+    controller
+        Object with ``start(t, q, v)``, ``control(t, q, v, mode) -> tau (4,)`` and
+        ``notify(event, t, q, v, leg)`` (events ``"touchdown"``, ``"liftoff"``, ``"apex"``).
+    q0, v0
+        Initial state (both feet above the ground) [m, rad], [m/s, rad/s].
+    t_end
+        Simulated duration [s].
+    options
+        Control rate, integration and failure limits.
+    stop
+        Called after each tick; the run ends when it returns True.
+    progress
+        Called with the simulated time after each tick.
+
+    Returns
+    -------
+    BipedResult
+        Never raises on a fall: the failure, its time and state are in the result.
+    """
+    opt = options or SimOptions()
+    q, v = check_state("q0", q0).copy(), check_state("v0", v0).copy()
+    if not (t_end > 0 and math.isfinite(t_end)):
+        raise InvalidParameter("t_end", t_end, "a finite number > 0 [s]")
+    for leg in (0, 1):
+        if robot.foot_position(q, leg)[1] <= 0.0:
+            raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
+    plant = _Plant(robot)
+    n_max = int(math.ceil(t_end / opt.dt)) + 1
+    T = np.empty(n_max)
+    Q, V = np.empty((n_max, NQ)), np.empty((n_max, NQ))
+    TAU, F = np.zeros((n_max, 4)), np.zeros((n_max, 2))
+    MODE = np.full(n_max, FLIGHT, dtype=int)
+    res = BipedResult(T, Q, V, TAU, F, MODE)
+    mode, t, n = FLIGHT, 0.0, 0
+    foot_anchor = None
+    wall0 = time.perf_counter()
+
+    def fail(reason: str, message: str, tt: float) -> None:
+        res.failure, res.failure_message = reason, message
+        res.failure_time, res.failure_state = tt, np.concatenate([q, v])
+
+    try:
+        controller.start(t, q, v)
+    except StepFailure as err:
+        fail(err.reason, str(err), t)
+    while res.failure is None and t < t_end - 1e-12:
+        T[n], Q[n], V[n], MODE[n] = t, q, v, mode
+        try:
+            tau = np.asarray(controller.control(t, q, v, mode), dtype=float)
+        except StepFailure as err:
+            fail(err.reason, str(err), t)
+            break
+        if tau.shape != (4,) or not np.all(np.isfinite(tau)):
+            fail("non_finite_state", f"controller returned torques {tau}", t)
+            break
+        if mode != FLIGHT:
+            lam = plant.accel(q, v, tau, mode)[1]
+            if lam[1] <= 0.0:
+                # The new torque unloads the foot at once: liftoff at the tick boundary.
+                res.events.append((t, "liftoff", mode))
+                controller.notify("liftoff", t, q, v, mode)
+                mode = FLIGHT
+                foot_anchor = None
+                MODE[n] = mode
+                try:
+                    tau = np.asarray(controller.control(t, q, v, mode), dtype=float)
+                except StepFailure as err:
+                    fail(err.reason, str(err), t)
+                    break
+            else:
+                F[n] = lam
+        TAU[n] = tau
+        n += 1
+        t_tick_end = min(t + opt.dt, t_end)
+        h_sub = (t_tick_end - t) / opt.substeps
+        while res.failure is None and t < t_tick_end - 1e-13:
+            h = min(h_sub, t_tick_end - t)
+            g0 = plant.events(q, v, tau, mode)
+            q1, v1 = plant.rk4(q, v, h, tau, mode)
+            if not (np.all(np.isfinite(q1)) and np.all(np.isfinite(v1))):
+                fail("non_finite_state", "the state became non-finite", t)
+                break
+            g1 = plant.events(q1, v1, tau, mode)
+            fired = [k for k in g1 if g0[k] > 0.0 and g1[k] <= 0.0]
+            if not fired:
+                q, v, t = q1, v1, t + h
+                continue
+            # Earliest event inside the step.
+            hits = {k: _locate(plant, q, v, tau, mode, h, k, g0[k], g1[k]) for k in fired}
+            key = min(hits, key=hits.get)
+            he = hits[key]
+            q, v = plant.rk4(q, v, he, tau, mode)
+            t += he
+            if key.startswith("touchdown"):
+                leg = int(key[-1])
+                M, _, J, _ = robot.dynamics_terms(q, v, leg)
+                v, _ = impact_map(M, J, v)
+                mode = leg
+                foot_anchor = robot.foot_position(q, leg)
+                res.events.append((t, "touchdown", leg))
+                controller.notify("touchdown", t, q, v, leg)
+            elif key == "liftoff":
+                res.events.append((t, "liftoff", mode))
+                controller.notify("liftoff", t, q, v, mode)
+                mode = FLIGHT
+                foot_anchor = None
+            elif key == "apex":
+                res.events.append((t, "apex", -1))
+                res.apexes.append({"t": t, "q": q.copy(), "v": v.copy(),
+                                   "com": robot.com(q), "vcom": robot.com_velocity(q, v)})  # fmt: skip
+                controller.notify("apex", t, q, v, -1)
+            else:  # swing strike
+                fail("swing_strike", f"swing foot {key[-1]} hit the ground in stance", t)
+        if res.failure is not None:
+            break
+        # Checks at the end of the tick.
+        if foot_anchor is not None:
+            drift = float(np.linalg.norm(robot.foot_position(q, mode) - foot_anchor))
+            res.max_constraint_drift = max(res.max_constraint_drift, drift)
+        if abs(q[TH]) > opt.max_pitch:
+            fail("pitch_limit", f"|pitch| = {math.degrees(abs(q[TH])):.1f} deg > "
+                 f"{math.degrees(opt.max_pitch):.0f} deg", t)  # fmt: skip
+        elif q[Y] < opt.min_hip_height:
+            fail("hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m", t)
+        elif any(robot.foot_position(q, leg)[1] < -1e-6 for leg in (0, 1) if leg != mode):
+            fail("foot_below_ground", "a free foot is below the ground", t)
+        else:
+            for leg, (ia, ib) in enumerate(LEG_JOINTS):
+                d = q[ia] - q[ib]
+                if d < opt.leg_margin or d > math.pi - opt.leg_margin:
+                    fail("leg_singular", f"leg {leg} {'extended' if d < 1 else 'folded'} "
+                         f"(a - b = {d:.3f} rad)", t)  # fmt: skip
+                    break
+        if res.failure is None and mode != FLIGHT:
+            lam = plant.accel(q, v, tau, mode)[1]
+            if lam[1] > 0.01 * robot.total_mass * robot.params.gravity and (
+                abs(lam[0]) > opt.friction * lam[1]
+            ):
+                fail("friction_exceeded", f"|lambda_x|/lambda_y = {abs(lam[0]) / lam[1]:.2f} > "
+                     f"mu = {opt.friction}", t)  # fmt: skip
+        if progress is not None:
+            progress(t)
+        if stop is not None and stop():
+            break
+    if n < n_max:  # the final state
+        T[n], Q[n], V[n], MODE[n] = t, q, v, mode
+        n += 1
+    res.t, res.q, res.v = T[:n].copy(), Q[:n].copy(), V[:n].copy()
+    res.tau, res.force, res.mode = TAU[:n].copy(), F[:n].copy(), MODE[:n].copy()
+    res.wall_time_s = time.perf_counter() - wall0
+    return res
