@@ -190,9 +190,59 @@ def _add_slip_model_flags(ap: argparse.ArgumentParser) -> None:
                     help="gravity [m/s^2] [default: 9.81]")  # fmt: skip
 
 
+# ---------------------------------------------------------------- biped
+def _cmd_biped_run(args: argparse.Namespace) -> int:
+    from runlab.biped.controller import ControllerParams
+    from runlab.experiments import biped_run
+
+    eig = tuple(args.eigenvalues) if args.eigenvalues else ControllerParams().eigenvalues
+    cfg = biped_run.BipedRunConfig(
+        speed=args.speed, apex_height=args.apex_height, steps=args.steps,
+        link_mass=args.link_mass, trunk_control=not args.no_trunk_control,
+        schedule=args.schedule, controller=ControllerParams(eigenvalues=eig),
+    )  # fmt: skip
+    with _progress(cfg.steps, "biped strides", not args.json) as update:
+        result = biped_run.run(cfg, progress=update)
+    paths = biped_run.write(result, args.out, animate=args.animate)
+    _emit(result.summary, paths, args.json)
+    if result.summary["fell"]:
+        sys.stderr.write(f"runlab: the biped fell after {result.summary['steps_completed']} "
+                         f"steps: {result.summary['failure_message']}\n")  # fmt: skip
+        return 1
+    return 0
+
+
+def _add_biped_commands(sub) -> None:
+    biped = sub.add_parser("biped", help="full-order planar biped running SLIP-like")
+    bsub = biped.add_subparsers(dest="biped_command", metavar="SUBCOMMAND", parser_class=_Parser)
+    run = bsub.add_parser(
+        "run",
+        help="simulate the biped under SLIP embedding and trunk control",
+        description="Simulate the ATRIAS-like planar biped (Secer & Cinar) tracking dead-beat "
+        "SLIP strides, with the momentum-based foot placement keeping the trunk upright.",
+    )
+    run.add_argument("--speed", type=_finite("--speed"), default=2.0,
+                     help="target apex speed [m/s] [default: 2]")  # fmt: skip
+    run.add_argument("--apex-height", type=_finite("--apex-height"), default=0.8,
+                     help="target apex COM height [m] [default: 0.8]")  # fmt: skip
+    run.add_argument("--steps", type=_positive_int, default=50, help="strides [default: 50]")
+    run.add_argument("--link-mass", type=_finite("--link-mass"), default=0.5,
+                     help="mass of each of the 8 leg links [kg] [default: 0.5]")  # fmt: skip
+    run.add_argument("--no-trunk-control", action="store_true",
+                     help="turn the momentum-based foot placement off")  # fmt: skip
+    run.add_argument("--schedule", choices=["constant", "transient"], default="constant",
+                     help="constant target, or the 50-step transient of Fig. 5")  # fmt: skip
+    run.add_argument("--eigenvalues", type=_finite("--eigenvalues"), nargs=3,
+                     help="closed-loop eigenvalues of the trunk PID [default: 0.4 0.45 0.5]")
+    run.add_argument("--out", default="results", help="output folder [default: results]")
+    run.add_argument("--json", action="store_true", help="print the summary to stdout")
+    run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
+    run.set_defaults(func=_cmd_biped_run)
+
+
 # ---------------------------------------------------------------- demo
 def _cmd_demo(args: argparse.Namespace) -> int:
-    from runlab.experiments import slip_demo
+    from runlab.experiments import biped_run, slip_demo
 
     cfg = slip_demo.DemoConfig()
     total = 5 * cfg.steps_per_phase
@@ -206,7 +256,26 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     )
     for kind, path in paths.items():
         print(f"  {kind}: {path}")
+    bcfg = biped_run.BipedRunConfig(schedule="transient", steps=50)
+    with _progress(bcfg.steps, "biped transient (Fig. 5)", True) as update:
+        brun = biped_run.run(bcfg, progress=update)
+    bpaths = biped_run.write(brun, args.out, stem="biped_transient",
+                             animate=Path(args.out) / "biped_transient.gif")  # fmt: skip
+    s = brun.summary
+    status = f"fell ({s['failure_message']})" if s["fell"] else "no fall"
+    print(f"Biped, Fig. 5 transient with trunk control: {s['steps_completed']} steps, {status}, "
+          f"COM tracking RMS {s['com_tracking_rms_m']:.2e} m, real-time factor "
+          f"{s['real_time_factor']:.2f}")  # fmt: skip
+    for kind, path in bpaths.items():
+        print(f"  {kind}: {path}")
+    for extra in _DEMO_EXTRAS:
+        for kind, path in extra(args.out).items():
+            print(f"  {kind}: {path}")
     return 0 if result.failure is None else 1
+
+
+# Later capabilities register their part of the main job here (out_dir -> paths).
+_DEMO_EXTRAS: list[Callable[[str], dict]] = []
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -218,6 +287,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--out", default="results", help="output folder [default: results]")
     demo.set_defaults(func=_cmd_demo)
 
+    _add_biped_commands(sub)
     slip = sub.add_parser("slip", help="extended SLIP template with dead-beat control")
     slip_sub = slip.add_subparsers(dest="slip_command", metavar="SUBCOMMAND",
                                    parser_class=_Parser)  # fmt: skip

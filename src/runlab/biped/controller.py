@@ -25,7 +25,7 @@ eliminated through Eq. (8); ``tau`` solves ``E1 S^T tau = wdd_des - b`` with
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -36,10 +36,12 @@ from runlab.biped.trunk import TrunkPID, stride_model
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.parameters import param, validate
 from runlab.slip.deadbeat import deadbeat_step
+from runlab.slip.options import StanceOptions
 from runlab.slip.params import ApexState, SlipParams
 from runlab.slip.return_map import SlipStep, simulate_step
 
 _EYE7 = np.eye(7)
+_PLAN_OPTIONS = StanceOptions(allow_reversal=True)
 
 
 def biped_slip_params(robot: PlanarBiped, stiffness: float = 25_000.0,
@@ -137,8 +139,13 @@ class SlipEmbeddingController:
         Gains and shaping.
     """
 
-    def __init__(self, robot: PlanarBiped, targets: list[ApexState],
-                 slip: SlipParams | None = None, params: ControllerParams | None = None) -> None:  # fmt: skip
+    def __init__(
+        self,
+        robot: PlanarBiped,
+        targets: list[ApexState],
+        slip: SlipParams | None = None,
+        params: ControllerParams | None = None,
+    ) -> None:
         if not targets:
             raise InvalidParameter("targets", "[]", "a non-empty list of ApexState")
         self.robot = robot
@@ -172,9 +179,12 @@ class SlipEmbeddingController:
 
     def _plan_stride(self, t_apex: float, x_apex: float, apex: ApexState) -> None:
         target = self._target()
-        cmd = deadbeat_step(self.slip, apex, target, strict=False, guess=self._guess)
+        # The robot's measured apex speed can be a hair below zero when hopping in place.
+        cmd = deadbeat_step(self.slip, apex, target, strict=False, guess=self._guess,
+                            options=_PLAN_OPTIONS)  # fmt: skip
         self._guess = (cmd.damping, cmd.touchdown_angle)
-        self._plan = simulate_step(self.slip, apex, cmd.damping, cmd.touchdown_angle, x0=x_apex)
+        self._plan = simulate_step(self.slip, apex, cmd.damping, cmd.touchdown_angle, x0=x_apex,
+                                   options=_PLAN_OPTIONS)  # fmt: skip
         self._plan_t0 = t_apex
         self._cmd = cmd
         self._apex_pending = True
@@ -250,7 +260,6 @@ class SlipEmbeddingController:
         r = self.robot
         legs = (self.primary, 1 - self.primary)
         c = r.com(q)
-        cv = r.com_velocity(q, v)
         w = np.concatenate([c - r.foot_position(q, leg) for leg in legs])
         Jw = np.vstack([r.com_jacobian(q) - r.foot_jacobian(q, leg) for leg in legs])
         return w, Jw @ v
@@ -359,6 +368,7 @@ class SlipEmbeddingController:
             A = Jw @ N @ Minv @ S.T
             b = Jw @ (-N @ Minv @ h - MJt @ Lam @ dJf) + dJw_v
             c_ref, _, _ = self._slip_com(t)
+            self.com_ref_log.append((t, float(c_ref[0]), float(c_ref[1])))
             err = float(np.linalg.norm(T["com"] - c_ref))
             self.stance_errors.append(err)
             self.stance_error_by_stride.setdefault(self.k, []).append(err)
@@ -374,11 +384,6 @@ class SlipEmbeddingController:
         except np.linalg.LinAlgError:
             raise StepFailure("task_singular", "the task-space matrix E1 S^T is singular",
                               time=t) from None  # fmt: skip
-
-
-@dataclass
-class _Unused:
-    x: list = field(default_factory=list)
 
 
 def initial_state(robot: PlanarBiped, apex: ApexState, clearance: float = 0.08,
@@ -406,6 +411,7 @@ def initial_state(robot: PlanarBiped, apex: ApexState, clearance: float = 0.08,
     v[0] = apex.speed
     for leg in (0, 1):
         if robot.foot_position(q, leg)[1] <= 0.01:
-            raise InvalidParameter("apex.height", apex.height,
-                                   "high enough that the feet clear the ground at the apex")  # fmt: skip
+            raise InvalidParameter(
+                "apex.height", apex.height, "high enough that the feet clear the ground at the apex"
+            )
     return q, v

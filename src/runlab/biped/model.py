@@ -188,6 +188,7 @@ class PlanarBiped:
 
     def energy(self, q: np.ndarray, v: np.ndarray) -> float:
         """Kinetic plus gravitational energy (zero at y = 0) [J]."""
+        q, v = check_state("q", q), check_state("v", v)
         M = self.mass_matrix(q)
         return 0.5 * float(v @ M @ v) + self.total_mass * self.params.gravity * self.com(q)[1]
 
@@ -251,6 +252,9 @@ def standing_configuration(
         Hip-to-foot distance, in ``(0, 2 d_l)`` [m].
     """
     dl = params.link_length
+    for name, val in (("hip_height", hip_height), ("x", x), ("pitch", pitch)):
+        if not np.isfinite(val):
+            raise InvalidParameter(name, val, "a finite number")
     if not (0.0 < leg_length < 2 * dl):
         raise InvalidParameter("leg_length", leg_length, f"in (0, {2 * dl:g}) [m]")
     phi = float(np.arccos(leg_length / (2 * dl)))

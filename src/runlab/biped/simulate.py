@@ -96,12 +96,15 @@ class BipedResult:
     def sim_time_s(self) -> float:
         return float(self.t[-1]) if len(self.t) else 0.0
 
+    min_load: float = 0.0  # [N], below which the friction ratio is not evaluated
+
     @property
     def friction_ratio(self) -> np.ndarray:
-        """``|lambda_x| / lambda_y`` per tick in stance (NaN in flight or near zero load)."""
+        """``|lambda_x| / lambda_y`` per tick in stance; NaN in flight or under ``min_load``
+        (1% of body weight, where the ratio of two near-zero forces means nothing)."""
         fy = self.force[:, 1]
         out = np.full(len(fy), np.nan)
-        ok = (self.mode >= 0) & (fy > 1e-6)
+        ok = (self.mode >= 0) & (fy > max(self.min_load, 1e-9))
         out[ok] = np.abs(self.force[ok, 0]) / fy[ok]
         return out
 
@@ -211,12 +214,13 @@ def simulate(
         if robot.foot_position(q, leg)[1] <= 0.0:
             raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
     plant = _Plant(robot)
-    n_max = int(math.ceil(t_end / opt.dt)) + 1
+    n_max = math.ceil(t_end / opt.dt) + 1
     T = np.empty(n_max)
     Q, V = np.empty((n_max, NQ)), np.empty((n_max, NQ))
     TAU, F = np.zeros((n_max, 4)), np.zeros((n_max, 2))
     MODE = np.full(n_max, FLIGHT, dtype=int)
     res = BipedResult(T, Q, V, TAU, F, MODE)
+    res.min_load = 0.01 * robot.total_mass * robot.params.gravity
     mode, t, n = FLIGHT, 0.0, 0
     foot_anchor = None
     wall0 = time.perf_counter()
@@ -292,8 +296,10 @@ def simulate(
                 foot_anchor = None
             elif key == "apex":
                 res.events.append((t, "apex", -1))
-                res.apexes.append({"t": t, "q": q.copy(), "v": v.copy(),
-                                   "com": robot.com(q), "vcom": robot.com_velocity(q, v)})  # fmt: skip
+                res.apexes.append(
+                    {"t": t, "q": q.copy(), "v": v.copy(), "com": robot.com(q),
+                     "vcom": robot.com_velocity(q, v)}
+                )  # fmt: skip
                 controller.notify("apex", t, q, v, -1)
             else:  # swing strike
                 fail("swing_strike", f"swing foot {key[-1]} hit the ground in stance", t)

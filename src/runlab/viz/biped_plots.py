@@ -1,0 +1,51 @@
+"""Figures of biped runs: apex states per step (as Fig. 5), torques and contact forces."""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from runlab.viz.style import RAD2DEG
+
+
+def plot_apex(run) -> plt.Figure:
+    """Apex height, forward speed and trunk pitch at every apex, with the targets (Fig. 5)."""
+    s = run.summary
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, layout="constrained")
+    k = np.arange(len(s["apex_height"]))
+    kt = np.arange(1, len(s["target_height"]) + 1)
+    label = "proposed (trunk control)" if s["config"]["trunk_control"] else "no trunk control"
+    axes[0].plot(kt, s["target_height"], "s", mfc="none", color="0.5", label="target")
+    axes[0].plot(k, s["apex_height"], ".-", label=label)
+    axes[0].set_ylabel("apex height [m]")
+    axes[1].plot(kt, s["target_speed"], "s", mfc="none", color="0.5")
+    axes[1].plot(k, s["apex_speed"], ".-")
+    axes[1].set_ylabel("apex speed [m/s]")
+    axes[2].plot(k, s["apex_pitch_deg"], ".-")
+    axes[2].axhline(0.0, color="k", lw=0.6)
+    axes[2].set_ylabel("apex pitch [deg]")
+    axes[2].set_xlabel("apex k")
+    axes[0].legend(fontsize=8)
+    title = f"Planar biped, m_l = {s['config']['link_mass_kg']} kg, {s['config']['schedule']}"
+    if s["fell"]:
+        title += f" (fell: {s['failure_reason']})"
+    fig.suptitle(title)
+    return fig
+
+
+def plot_forces(run) -> plt.Figure:
+    """Joint torques, ground force on the stance foot, and the trunk pitch over time."""
+    r = run.sim
+    fig, axes = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True, layout="constrained")
+    for i, name in enumerate(["a1", "b1", "a2", "b2"]):
+        axes[0].plot(r.t, r.tau[:, i], lw=0.8, label=name)
+    axes[0].set_ylabel("torque [N m]")
+    axes[0].legend(ncol=4, fontsize=8)
+    axes[1].plot(r.t, r.force[:, 0], lw=0.8, label="lambda_x")
+    axes[1].plot(r.t, r.force[:, 1], lw=0.8, label="lambda_y")
+    axes[1].set_ylabel("ground force [N]")
+    axes[1].legend(fontsize=8)
+    axes[2].plot(r.t, r.q[:, 2] * RAD2DEG, lw=0.8)
+    axes[2].set_ylabel("pitch [deg]")
+    axes[2].set_xlabel("t [s]")
+    return fig
