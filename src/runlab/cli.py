@@ -268,14 +268,12 @@ def _cmd_demo(args: argparse.Namespace) -> int:
           f"{s['real_time_factor']:.2f}")  # fmt: skip
     for kind, path in bpaths.items():
         print(f"  {kind}: {path}")
-    for extra in _DEMO_EXTRAS:
-        for kind, path in extra(args.out).items():
-            print(f"  {kind}: {path}")
+    from runlab.cli_bid import bid_main_job
+
+    print("BID 3D point-mass running (Englsberger et al.): joystick and push-y scenarios")
+    for name, info in bid_main_job(args.out).items():
+        print(f"  BID {name}: {info['figure']}, {info['summary']}")
     return 0 if result.failure is None else 1
-
-
-# Later capabilities register their part of the main job here (out_dir -> paths).
-_DEMO_EXTRAS: list[Callable[[str], dict]] = []
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -288,6 +286,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.set_defaults(func=_cmd_demo)
 
     _add_biped_commands(sub)
+    from runlab.cli_bid import add_bid_commands  # lazy: cli_bid imports helpers from here
+
+    add_bid_commands(sub)
     slip = sub.add_parser("slip", help="extended SLIP template with dead-beat control")
     slip_sub = slip.add_subparsers(dest="slip_command", metavar="SUBCOMMAND",
                                    parser_class=_Parser)  # fmt: skip

@@ -1,0 +1,75 @@
+"""BID speed figures: one re-plan (both stances, x and y) and closed-loop steps per second.
+
+Prints medians; not a pass/fail test. The paper's MATLAB/Simulink setup did a bit more than
+1000 steps per second at 1 ms sampling; the goal here is >= 20,000 on one core.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import time
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import numpy as np
+
+from runlab.bid import BIDParams, simulate
+from runlab.bid.planner import PV_SIZE, plan_preview, preview_kernel
+from runlab.bid.steering import constant
+
+
+def replan_kernel_s(p: BIDParams, reps: int = 20_000) -> float:
+    """Median time of one compiled re-plan (preview_kernel), in batches of 1000 calls."""
+    pv = np.zeros(PV_SIZE)
+    args = (0.01, 0.02, 1.08, 2.0, 0.1, -0.6, 0.0, False, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0,
+            p.T_s, p.g, p.z_floor, p.dz_apex, p.dz_TD, p.d_apex_TD_min, p.dx_com_TD,
+            p.n_cmp, pv)  # fmt: skip
+    preview_kernel(*args)
+    times = []
+    for _ in range(reps // 1000):
+        t0 = time.perf_counter()
+        for _ in range(1000):
+            preview_kernel(*args)
+        times.append((time.perf_counter() - t0) / 1000)
+    return statistics.median(times)
+
+
+def replan_python_s(p: BIDParams, reps: int = 2000) -> float:
+    """Median time of one re-plan through the Python API (validation + unpacking)."""
+    plan_preview(p, (0, 0, 1.08), (2.0, 0.1, -0.6))
+    ts = []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        plan_preview(p, (0, 0, 1.08), (2.0, 0.1, -0.6), joystick=(2.0, 0.0, 0.0))
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts)
+
+
+def closed_loop_steps_per_s(p: BIDParams, duration: float = 60.0, reps: int = 5):
+    """Median closed-loop control ticks per second at 1 ms (loop only, and whole simulate())."""
+    simulate(p, duration=0.5, joystick=constant(2.0))
+    loop, total = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        r = simulate(p, duration=duration, dt=1e-3, joystick=constant(2.0, 0.0, 0.2))
+        total.append(r.control_steps / (time.perf_counter() - t0))
+        loop.append(r.control_steps / r.wall_time_s)
+    return statistics.median(loop), statistics.median(total)
+
+
+def main() -> None:
+    p = BIDParams()
+    k = replan_kernel_s(p)
+    py = replan_python_s(p)
+    loop, total = closed_loop_steps_per_s(p)
+    print(f"re-plan (2 stances, x and y), compiled kernel: median {k * 1e6:8.2f} us")
+    print(f"re-plan through plan_preview() (Python API):   median {py * 1e6:8.2f} us")
+    print(f"closed loop at 1 ms, compiled loop:  {loop:12,.0f} steps/s "
+          f"({loop / 1000:,.0f}x the paper's ~1000)")  # fmt: skip
+    print(f"closed loop at 1 ms, whole simulate(): {total:10,.0f} steps/s "
+          "(incl. sampling joystick/forces and allocation)")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

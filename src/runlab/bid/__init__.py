@@ -1,0 +1,24 @@
+"""3D running of a point-mass biped with the Biologically Inspired Dead-beat (BID) controller.
+
+Englsberger, Kozlowski & Ott, *Biologically Inspired Dead-beat controller for bipedal running
+in 3D*. Stance CoM motion is a quartic in z and quintics in x, y (Eq. 2); the planner solves
+the dead-beat boundary conditions (Eqs. 8-20), focuses the leg forces on a point foot
+(Eqs. 21-27), previews two stances and re-plans at every flight tick.
+"""
+
+from runlab.bid.horizontal import plan_horizontal
+from runlab.bid.params import BIDParams
+from runlab.bid.planner import Preview, plan_preview
+from runlab.bid.simulate import BIDRun, simulate
+from runlab.bid.vertical import InfeasiblePlan, plan_vertical
+
+__all__ = [
+    "BIDParams",
+    "BIDRun",
+    "InfeasiblePlan",
+    "Preview",
+    "plan_horizontal",
+    "plan_preview",
+    "plan_vertical",
+    "simulate",
+]

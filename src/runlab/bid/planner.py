@@ -1,0 +1,260 @@
+"""Two-stance preview planner (Englsberger et al., Secs. III-B to III-F, Fig. 4 and 5).
+
+From the measured CoM state the planner predicts the next touchdown (TD1, Eqs. 5-7), plans
+stance 1 (vertical Eqs. 8-17, horizontal Eqs. 18-27) with its end condition the desired CoM at
+TD2, predicts the flight to TD2, and plans stance 2 toward the desired CoM at TD3. The two foot
+targets are the mean CMPs of the two stances (Sec. III-E). Re-planning at every control tick of
+the flight phase from the measured state is the state feedback of Sec. III-F.
+
+The desired TD2 and TD3 CoM positions come from the joystick (Sec. III-G,
+:mod:`runlab.bid.steering`): the nominal CoM and heading are extrapolated at constant joystick
+input to the previewed touchdown times, and offset by ``dx_com_TD`` to the side of the
+stance leg (left ``+1``, right ``-1``, alternating).
+
+The kernel :func:`preview_kernel` writes its result into a flat array (layout ``PV_*``), so
+that the closed loop can call it from compiled code; :func:`plan_preview` wraps it in a
+:class:`Preview`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from runlab.bid._jit import jit
+from runlab.bid.flight import predict_touchdown
+from runlab.bid.horizontal import chi_takeoff, horizontal_coefficients
+from runlab.bid.params import BIDParams
+from runlab.bid.vertical import _finite, takeoff_state, vertical_coefficients
+from runlab.errors import InvalidParameter
+
+# Layout of the preview array.
+PV_STATUS = 0
+PV_DT_TD1 = 1
+PV_X_TD1 = 2  # 3: CoM at TD1
+PV_V_TD1 = 5  # 3
+PV_PZ1 = 8  # 5
+PV_PX1 = 13  # 6
+PV_PY1 = 19  # 6
+PV_TF1 = 25
+PV_PZ2 = 26  # 5
+PV_PX2 = 31  # 6
+PV_PY2 = 37  # 6
+PV_TF2 = 43
+PV_FOOT1 = 44  # 2
+PV_FOOT2 = 46  # 2
+PV_TARGET2 = 48  # 2: desired CoM at TD2
+PV_TARGET3 = 50  # 2
+PV_T_TD2 = 52
+PV_T_TD3 = 53
+PV_RMS1 = 54  # 2: RMS CMP deviation of stance 1 in x, y
+PV_SIZE = 56
+
+#: Status codes of the kernels (also the failure reasons of the closed loop).
+OK = 0
+INFEASIBLE_VERTICAL = 1
+UNDEFINED_CMP = 2
+TOUCHDOWN_BELOW_FLOOR = 3
+STATUS_REASONS = {
+    INFEASIBLE_VERTICAL: "infeasible_vertical_plan",
+    UNDEFINED_CMP: "undefined_cmp",
+    TOUCHDOWN_BELOW_FLOOR: "touchdown_below_floor",
+}
+
+
+@jit
+def sway_target(px, py, vx, vy, phi, yaw, dt, side, sway):
+    """Nominal CoM extrapolated by ``dt`` at constant joystick input, plus the sway offset.
+
+    The offset is ``side * sway`` along the left normal ``[-sin phi, cos phi]`` of the
+    extrapolated heading ``phi + yaw dt`` (Sec. III-G).
+    """
+    h = phi + yaw * dt
+    return (px + vx * dt - side * sway * math.sin(h), py + vy * dt + side * sway * math.cos(h))
+
+
+@jit
+def preview_kernel(
+    x, y, z, vx, vy, vz, t_now, at_td, nom_x, nom_y, nom_vx, nom_vy, phi, yaw, side1,
+    T_s, g, z_floor, dz_apex, dz_TD, d_min, sway, n, pv,
+):  # fmt: skip
+    """Plan both previewed stances from the CoM state; write into ``pv``; return the status.
+
+    ``at_td`` true means the state is the touchdown state itself (the plan that the stance
+    then executes); otherwise it is a flight state and TD1 is predicted by Eqs. (5)-(7).
+    ``nom_*``, ``phi`` and ``yaw`` are the joystick's nominal CoM, velocity, heading and yaw
+    rate at ``t_now``; ``side1`` is the side of the next stance leg (+1 left, -1 right).
+    """
+    z_apex = z_floor + dz_apex
+    if at_td:
+        z1, dt1, vz1 = z, 0.0, vz
+    else:
+        z1, dt1, vz1 = predict_touchdown(z, vz, z_floor, dz_TD, d_min, g)
+        if not z1 > z_floor:
+            pv[PV_STATUS] = TOUCHDOWN_BELOW_FLOOR
+            return TOUCHDOWN_BELOW_FLOOR
+    pv[PV_DT_TD1] = dt1
+    x1 = x + vx * dt1
+    y1 = y + vy * dt1
+    pv[PV_X_TD1] = x1
+    pv[PV_X_TD1 + 1] = y1
+    pv[PV_X_TD1 + 2] = z1
+    pv[PV_V_TD1] = vx
+    pv[PV_V_TD1 + 1] = vy
+    pv[PV_V_TD1 + 2] = vz1
+    # Stance 1, vertical, and the flight to TD2.
+    pz1 = pv[PV_PZ1 : PV_PZ1 + 5]
+    if vertical_coefficients(T_s, g, z1, vz1, z_apex, pz1):
+        pv[PV_STATUS] = INFEASIBLE_VERTICAL
+        return INFEASIBLE_VERTICAL
+    zto, vzto = takeoff_state(T_s, pz1)
+    z2, tf1, vz2 = predict_touchdown(zto, vzto, z_floor, dz_TD, d_min, g)
+    pv[PV_TF1] = tf1
+    pz2 = pv[PV_PZ2 : PV_PZ2 + 5]
+    if vertical_coefficients(T_s, g, z2, vz2, z_apex, pz2):
+        pv[PV_STATUS] = INFEASIBLE_VERTICAL
+        return INFEASIBLE_VERTICAL
+    zto2, vzto2 = takeoff_state(T_s, pz2)
+    _, tf2, _ = predict_touchdown(zto2, vzto2, z_floor, dz_TD, d_min, g)
+    pv[PV_TF2] = tf2
+    # Joystick targets at TD2 and TD3 (Sec. III-G).
+    d2 = dt1 + T_s + tf1
+    d3 = d2 + T_s + tf2
+    pv[PV_T_TD2] = t_now + d2
+    pv[PV_T_TD3] = t_now + d3
+    tx2, ty2 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d2, -side1, sway)
+    tx3, ty3 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d3, side1, sway)
+    pv[PV_TARGET2] = tx2
+    pv[PV_TARGET2 + 1] = ty2
+    pv[PV_TARGET3] = tx3
+    pv[PV_TARGET3 + 1] = ty3
+    # Horizontal plans of both stances (Eqs. 18-27); foot targets = mean CMPs (Sec. III-E).
+    px1 = pv[PV_PX1 : PV_PX1 + 6]
+    py1 = pv[PV_PY1 : PV_PY1 + 6]
+    px2 = pv[PV_PX2 : PV_PX2 + 6]
+    py2 = pv[PV_PY2 : PV_PY2 + 6]
+    s, fx1, rx = horizontal_coefficients(T_s, tf1, x1, vx, tx2, pz1, z_floor, g, n, px1)
+    if s:
+        pv[PV_STATUS] = s
+        return s
+    s, fy1, ry = horizontal_coefficients(T_s, tf1, y1, vy, ty2, pz1, z_floor, g, n, py1)
+    _, vxto = chi_takeoff(T_s, px1)
+    _, vyto = chi_takeoff(T_s, py1)
+    s2, fx2, _ = horizontal_coefficients(T_s, tf2, tx2, vxto, tx3, pz2, z_floor, g, n, px2)
+    s2, fy2, _ = horizontal_coefficients(T_s, tf2, ty2, vyto, ty3, pz2, z_floor, g, n, py2)
+    if s2:
+        pv[PV_STATUS] = s2
+        return s2
+    pv[PV_FOOT1] = fx1
+    pv[PV_FOOT1 + 1] = fy1
+    pv[PV_FOOT2] = fx2
+    pv[PV_FOOT2 + 1] = fy2
+    pv[PV_RMS1] = rx
+    pv[PV_RMS1 + 1] = ry
+    pv[PV_STATUS] = OK
+    return OK
+
+
+@dataclass(frozen=True)
+class Preview:
+    """The two previewed stances (Fig. 4). Positions [m], velocities [m/s], times [s].
+
+    Attributes
+    ----------
+    dt_td1 : float
+        Time until the next touchdown (Eq. 6).
+    x_td1, v_td1 : numpy.ndarray
+        Predicted CoM position and velocity at TD1 (3,).
+    pz1, px1, py1, pz2, px2, py2 : numpy.ndarray
+        Stance plans, ascending powers of the time since that stance's touchdown.
+    flight_time1, flight_time2 : float
+        Flight times after stance 1 and stance 2.
+    foot1, foot2 : numpy.ndarray
+        Foot targets (2,), the mean CMPs of the stances (Sec. III-E).
+    target2, target3 : numpy.ndarray
+        Desired CoM at TD2 and TD3 (2,) from the joystick, sway included.
+    """
+
+    dt_td1: float
+    x_td1: np.ndarray
+    v_td1: np.ndarray
+    pz1: np.ndarray
+    px1: np.ndarray
+    py1: np.ndarray
+    flight_time1: float
+    pz2: np.ndarray
+    px2: np.ndarray
+    py2: np.ndarray
+    flight_time2: float
+    foot1: np.ndarray
+    foot2: np.ndarray
+    target2: np.ndarray
+    target3: np.ndarray
+
+    @classmethod
+    def from_array(cls, pv: np.ndarray) -> Preview:
+        """Unpack the kernel's flat array."""
+        sl = lambda a, k: pv[a : a + k].copy()  # noqa: E731
+        return cls(
+            float(pv[PV_DT_TD1]), sl(PV_X_TD1, 3), sl(PV_V_TD1, 3), sl(PV_PZ1, 5),
+            sl(PV_PX1, 6), sl(PV_PY1, 6), float(pv[PV_TF1]), sl(PV_PZ2, 5), sl(PV_PX2, 6),
+            sl(PV_PY2, 6), float(pv[PV_TF2]), sl(PV_FOOT1, 2), sl(PV_FOOT2, 2),
+            sl(PV_TARGET2, 2), sl(PV_TARGET3, 2),
+        )  # fmt: skip
+
+
+def plan_preview(
+    p: BIDParams,
+    pos,
+    vel,
+    nominal=(0.0, 0.0),
+    joystick=(0.0, 0.0, 0.0),
+    heading: float = 0.0,
+    side: int = 1,
+    at_touchdown: bool = False,
+) -> Preview:
+    """Plan the two coming stances from a CoM state (Python entry to :func:`preview_kernel`).
+
+    Parameters
+    ----------
+    p
+        Design parameters.
+    pos, vel
+        CoM position [m] and velocity [m/s] (3,), in flight (or at touchdown).
+    nominal
+        Joystick's nominal (sway-free) CoM position now [m] (2,).
+    joystick
+        ``(xdot, ydot, yaw rate)`` [m/s, m/s, rad/s], held constant for the extrapolation.
+    heading
+        Nominal heading now [rad].
+    side
+        Side of the next stance leg: +1 left, -1 right.
+    at_touchdown
+        The state is the touchdown state (no flight prediction).
+
+    Raises
+    ------
+    InvalidParameter
+        Non-finite inputs or a bad ``side``.
+    InfeasiblePlan
+        No plan exists from this state.
+    """
+    from runlab.bid.vertical import InfeasiblePlan
+
+    pos = [_finite(f"pos[{i}]", v) for i, v in enumerate(pos)]
+    vel = [_finite(f"vel[{i}]", v) for i, v in enumerate(vel)]
+    nom = [_finite(f"nominal[{i}]", v) for i, v in enumerate(nominal)]
+    joy = [_finite(f"joystick[{i}]", v) for i, v in enumerate(joystick)]
+    if side not in (1, -1):
+        raise InvalidParameter("side", side, "+1 (left) or -1 (right)")
+    pv = np.zeros(PV_SIZE)
+    status = preview_kernel(
+        *pos, *vel, 0.0, bool(at_touchdown), nom[0], nom[1], joy[0], joy[1],
+        _finite("heading", heading), joy[2], float(side), p.T_s, p.g, p.z_floor, p.dz_apex,
+        p.dz_TD, p.d_apex_TD_min, p.dx_com_TD, p.n_cmp, pv,
+    )  # fmt: skip
+    if status:
+        raise InfeasiblePlan(STATUS_REASONS[status], f"no preview plan from pos={pos}, vel={vel}")
+    return Preview.from_array(pv)

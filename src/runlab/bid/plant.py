@@ -1,0 +1,181 @@
+"""Point-mass biped with two massless point feet, in 3D (Englsberger et al., Sec. IV).
+
+In stance the CoM feels gravity, the external force and the leg force. With
+``projection`` on, the leg is a point-foot leg: the desired leg force of Eq. (28)
+(``F_leg,des = m (acc_plan + [0, 0, g])``) is projected on the CoM-foot line, Eq. (29),
+``F = u u^T F_leg,des`` with ``u`` the unit vector from the CoM to the foot, and a leg can
+only push (a projected force that would pull is set to zero). With ``projection`` off the
+desired force is applied as it is (a foot that can take any CMP offset, Fig. 12). Leg length
+is not limited. In flight the CoM is ballistic (Eqs. 3-4) under gravity and the external force.
+
+The stance plan is an array of 17 coefficients: ``pz`` (5), ``px`` (6), ``py`` (6).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from runlab.bid._jit import jit
+from runlab.errors import InvalidParameter
+
+ForceProfile = Callable[[float], Sequence[float]]
+
+
+@jit
+def desired_leg_force(ts, plan, m, g):
+    """Desired leg force ``F_leg,des(t_s)`` [N] from Eq. (28) and Eq. (1)."""
+    t = ts
+    ax = 2.0 * plan[7] + t * (6.0 * plan[8] + t * (12.0 * plan[9] + t * 20.0 * plan[10]))
+    ay = 2.0 * plan[13] + t * (6.0 * plan[14] + t * (12.0 * plan[15] + t * 20.0 * plan[16]))
+    az = 2.0 * plan[2] + t * (6.0 * plan[3] + t * 12.0 * plan[4])
+    return m * ax, m * ay, m * (az + g)
+
+
+@jit
+def applied_leg_force(ts, x, y, z, foot, plan, m, g, projection):
+    """Leg force the plant applies [N]: Eq. (29) with push-only clamp, or the desired force."""
+    fx, fy, fz = desired_leg_force(ts, plan, m, g)
+    if not projection:
+        return fx, fy, fz
+    ux = foot[0] - x
+    uy = foot[1] - y
+    uz = foot[2] - z
+    norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+    if norm == 0.0:
+        return 0.0, 0.0, 0.0
+    ux /= norm
+    uy /= norm
+    uz /= norm
+    f = ux * fx + uy * fy + uz * fz
+    if f > 0.0:  # would pull the CoM toward the foot: a leg can only push
+        f = 0.0
+    return f * ux, f * uy, f * uz
+
+
+@jit
+def _deriv(ts, s, foot, plan, fext, m, g, projection, out):
+    fx, fy, fz = applied_leg_force(ts, s[0], s[1], s[2], foot, plan, m, g, projection)
+    out[0] = s[3]
+    out[1] = s[4]
+    out[2] = s[5]
+    out[3] = (fx + fext[0]) / m
+    out[4] = (fy + fext[1]) / m
+    out[5] = (fz + fext[2]) / m - g
+
+
+@jit
+def stance_rk4(ts, s, h, foot, plan, fext, m, g, projection, work):
+    """Advance the stance state ``s`` (6,) in place by ``h`` with one classical RK4 step.
+
+    ``work`` is a (5, 6) scratch array.
+    """
+    k1 = work[0]
+    k2 = work[1]
+    k3 = work[2]
+    k4 = work[3]
+    tmp = work[4]
+    _deriv(ts, s, foot, plan, fext, m, g, projection, k1)
+    for i in range(6):
+        tmp[i] = s[i] + 0.5 * h * k1[i]
+    _deriv(ts + 0.5 * h, tmp, foot, plan, fext, m, g, projection, k2)
+    for i in range(6):
+        tmp[i] = s[i] + 0.5 * h * k2[i]
+    _deriv(ts + 0.5 * h, tmp, foot, plan, fext, m, g, projection, k3)
+    for i in range(6):
+        tmp[i] = s[i] + h * k3[i]
+    _deriv(ts + h, tmp, foot, plan, fext, m, g, projection, k4)
+    for i in range(6):
+        s[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+
+
+@jit
+def flight_advance(s, h, fext, m, g):
+    """Exact ballistic step of ``s`` (6,) in place over ``h`` under constant external force."""
+    ax = fext[0] / m
+    ay = fext[1] / m
+    az = fext[2] / m - g
+    s[0] += h * (s[3] + 0.5 * ax * h)
+    s[1] += h * (s[4] + 0.5 * ay * h)
+    s[2] += h * (s[5] + 0.5 * az * h)
+    s[3] += ax * h
+    s[4] += ay * h
+    s[5] += az * h
+
+
+@jit
+def touchdown_within(z, vz, az, z_td, h):
+    """Earliest ``tau`` in ``[0, h]`` with ``z(tau) = z_td`` and ``zdot(tau) < 0``, else -1.
+
+    The flight guard of Sec. III-A: CoM below ``z_TD`` with a negative vertical velocity.
+    """
+    if z <= z_td and vz < 0.0:
+        return 0.0
+    # 0.5 az tau^2 + vz tau + (z - z_td) = 0
+    c = z - z_td
+    if az == 0.0:
+        if vz < 0.0:
+            tau = -c / vz
+            return tau if 0.0 <= tau <= h else -1.0
+        return -1.0
+    disc = vz * vz - 2.0 * az * c
+    if disc < 0.0:
+        return -1.0
+    sq = math.sqrt(disc)
+    best = -1.0
+    for tau in ((-vz - sq) / az, (-vz + sq) / az):
+        if 0.0 <= tau <= h and vz + az * tau < 0.0 and (best < 0.0 or tau < best):
+            best = tau
+    return best
+
+
+# ------------------------------------------------------------------ external forces
+@dataclass(frozen=True)
+class ConstantForce:
+    """A constant external force ``force`` [N] (3,) on the CoM."""
+
+    force: tuple[float, float, float]
+
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        return self.force
+
+
+@dataclass(frozen=True)
+class WindowForce:
+    """External force ``force`` [N] (3,) acting for ``t_on <= t < t_off`` [s], zero otherwise."""
+
+    force: tuple[float, float, float]
+    t_on: float
+    t_off: float = math.inf
+
+    def __call__(self, t: float) -> tuple[float, float, float]:
+        return self.force if self.t_on <= t < self.t_off else (0.0, 0.0, 0.0)
+
+
+def sample_force(profile: ForceProfile | Sequence[float] | None, t: np.ndarray) -> np.ndarray:
+    """External force ``(N, 3)`` [N] at the control ticks (held over each tick).
+
+    ``profile`` is ``None`` (no force), a constant 3-vector, or a callable ``t -> (fx, fy, fz)``
+    (e.g. :class:`ConstantForce`, :class:`WindowForce`, or the caller's own function).
+    """
+    if profile is None:
+        return np.zeros((t.size, 3))
+    if not callable(profile):
+        f = np.asarray(profile, dtype=float)
+        if f.shape != (3,) or not np.all(np.isfinite(f)):
+            raise InvalidParameter("external_force", profile, "a finite 3-vector or a callable")
+        return np.tile(f, (t.size, 1))
+    if isinstance(profile, ConstantForce | WindowForce):
+        f = np.asarray(profile.force, dtype=float)
+        on = np.ones(t.size, bool) if isinstance(profile, ConstantForce) else (
+            (t >= profile.t_on) & (t < profile.t_off))  # fmt: skip
+        out = np.zeros((t.size, 3))
+        out[on] = f
+    else:
+        out = np.array([tuple(profile(float(ti))) for ti in t], dtype=float)
+    if out.shape != (t.size, 3) or not np.all(np.isfinite(out)):
+        raise InvalidParameter("external_force", profile, "a callable t -> finite (fx, fy, fz)")
+    return out

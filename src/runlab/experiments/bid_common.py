@@ -1,0 +1,60 @@
+"""Shared pieces of the BID experiments: summaries, periodicity, output files."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from runlab.bid.simulate import BIDRun
+
+
+def base_summary(run: BIDRun, scenario: str) -> dict:
+    """The keys every BID summary has (``fell``, ``failure_reason``, times, steps)."""
+    s = run.summary()
+    s["scenario"] = scenario
+    return s
+
+
+def sway_targets(run: BIDRun) -> np.ndarray:
+    """Joystick CoM target (nominal + sway) at every touchdown, (S, 2) [m]."""
+    p = run.params
+    st = run.stances
+    t = st["t_td"]
+    k = np.minimum((t / run.dt).astype(int), run.t.size - 1)
+    tau = t - run.t[k]
+    nom = run.ref_pos[k] + run.joystick[k, :2] * tau[:, None]
+    h = run.ref_heading[k] + run.joystick[k, 2] * tau
+    side = np.where(st["leg"] == 0, 1.0, -1.0)
+    return nom + (side * p.dx_com_TD)[:, None] * np.stack([-np.sin(h), np.cos(h)], axis=1)
+
+
+def stride_periodicity(states: np.ndarray) -> dict:
+    """How far successive strides are from periodic.
+
+    ``states`` are touchdown states ``(S, 6)`` in the joystick frame (``Delta x``, ``Delta y``,
+    ``z`` and their rates). A stride is two steps (the sway alternates), so the error is the
+    largest ``|s_{k+2} - s_k|`` over the given touchdowns, split into position [m] and
+    velocity [m/s].
+    """
+    if states.shape[0] < 3:
+        return {"position_m": None, "velocity_m_per_s": None, "strides": 0}
+    d = states[2:] - states[:-2]
+    return {
+        "position_m": float(np.linalg.norm(d[:, :3], axis=1).max()),
+        "velocity_m_per_s": float(np.linalg.norm(d[:, 3:], axis=1).max()),
+        "strides": int(d.shape[0]),
+    }
+
+
+def write(fig, summary: dict, out_dir: str | Path, stem: str, plot_path=None) -> dict:
+    """Save the figure (``plot_path`` or ``out_dir/stem.png``) and ``out_dir/stem.json``."""
+    from runlab.viz.style import save
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fig_path = save(fig, plot_path if plot_path else out / f"{stem}.png")
+    json_path = out / f"{stem}.json"
+    json_path.write_text(json.dumps(summary, indent=2))
+    return {"figure": str(fig_path), "summary": str(json_path)}

@@ -1,0 +1,74 @@
+"""Smoke tests of the BID experiments and CLI at their fast settings."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from runlab.cli import _Parser
+from runlab.cli_bid import add_bid_commands
+from runlab.experiments import bid_max_down_force
+from runlab.experiments.bid_scenarios import SCENARIOS, run_scenario
+from runlab.viz.style import save
+
+KEYS = {"fell", "failure_reason", "sim_time_s", "wall_time_s", "control_steps"}
+OWN = {"lateral-10kN": "max_leg_length_m", "joystick": "tracking_rms_m",
+       "push-x": "periodicity_error", "push-y": "periodicity_error",
+       "push-z": "periodicity_error", "cmp-deviation": "cmp_range_steady_mm"}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_scenario_fast(name, tmp_path):
+    mod, result = run_scenario(name, fast=True)
+    s = result.summary
+    assert KEYS <= set(s) and s["fell"] is False and s["control_steps"] > 0
+    if name in OWN:
+        assert s[OWN[name]] is not None
+    json.dumps(s)
+    assert save(mod.plot(result), tmp_path / "f.png").stat().st_size > 5_000
+
+
+def test_cmp_deviation_and_pushes_are_sane():
+    _, r = run_scenario("cmp-deviation", fast=True)
+    assert r.summary["cmp_range_initial_mm"] > r.summary["cmp_range_steady_mm"] > 0
+    _, r = run_scenario("push-z", fast=True)
+    assert set(r.summary["periodicity_error"]) == {"before", "during", "after"}
+
+
+def _parser():
+    ap = _Parser(prog="runlab")
+    sub = ap.add_subparsers(dest="command", parser_class=_Parser)
+    add_bid_commands(sub)
+    return ap
+
+
+def test_cli_bid_run_json(tmp_path, capsys):
+    argv = ["bid", "run", "--scenario", "joystick", "--json", "--fast", "--out", str(tmp_path),
+            "--plot", str(tmp_path / "j.png")]  # fmt: skip
+    args = _parser().parse_args(argv)
+    assert args.func(args) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert "tracking_rms_m" in s and s["fell"] is False
+    assert (tmp_path / "j.png").exists() and (tmp_path / "bid_joystick.json").exists()
+
+
+def test_cli_bad_scenario_is_one_line(capsys):
+    with pytest.raises(SystemExit) as e:
+        _parser().parse_args(["bid", "run", "--scenario", "nope"])
+    assert e.value.code == 2
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_max_down_force_fast(tmp_path, capsys):
+    args = _parser().parse_args(["bid", "max-down-force", "--json", "--fast",
+                                 "--out", str(tmp_path)])  # fmt: skip
+    assert args.func(args) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["max_down_force_N"] > 0 and s["bracket_N"][1] - s["bracket_N"][0] <= 25.0
+
+
+@pytest.mark.slow
+def test_max_down_force_full():
+    r = bid_max_down_force.run()
+    assert 300 < r.summary["max_down_force_N"] < 3000
