@@ -34,6 +34,8 @@ lint: $(VENV)/.installed-dev
 
 bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_slip.py
+	$(PY) benchmarks/bench_biped.py
+	$(PY) benchmarks/bench_bid.py
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis
