@@ -58,3 +58,20 @@ def close(a, b, rtol: float = 1e-9, atol_scale: float | None = None) -> None:
     scale = float(np.max(np.abs(b))) if b.size else 0.0
     atol = rtol * max(scale, 1.0) if atol_scale is None else rtol * atol_scale
     np.testing.assert_allclose(a, b, rtol=rtol, atol=atol)
+
+
+def check_terms(t: dict, p: BipedParams, q: np.ndarray, v: np.ndarray) -> None:
+    """A ``terms()`` bundle against the hand-written reference model."""
+    from . import biped_reference as ref
+
+    scale = 1.0 + float(v @ v)
+    close(t["M"], ref.mass_matrix(p, q), rtol=1e-9)
+    close(t["h"], ref.bias(p, q, v), rtol=1e-9)
+    close(t["com"], ref.com(p, q), rtol=1e-12, atol_scale=1.0)
+    close(t["vcom"], ref.com_jacobian(p, q) @ v, rtol=1e-12, atol_scale=scale)
+    close(t["Jcom"], ref.com_jacobian(p, q), rtol=1e-12, atol_scale=1.0)
+    close(t["dJcom_v"], ref.com_dj_v(p, q, v), rtol=1e-11, atol_scale=scale)
+    for leg in (0, 1):
+        close(t["feet"][leg], ref.foot(p, q, leg), rtol=1e-12, atol_scale=1.0)
+        close(t["Jfeet"][leg], ref.foot_jacobian(p, q, leg), rtol=1e-12, atol_scale=1.0)
+        close(t["dJfeet_v"][leg], ref.foot_dj_v(p, q, v, leg), rtol=1e-11, atol_scale=scale)

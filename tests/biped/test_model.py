@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from runlab.biped import BipedParams, PlanarBiped, standing_configuration
 
 from . import biped_reference as ref
-from .helpers import PARAM_IDS, PARAMS, close, configurations, robot, velocities
+from .helpers import PARAM_IDS, PARAMS, check_terms, close, configurations, robot, velocities
 
 SETTINGS = settings(derandomize=True, max_examples=30, deadline=None)
 FD_H = 1e-6
@@ -249,16 +249,7 @@ def test_terms_bundle_matches_reference(name, q, v):
     r, p = robot(name), PARAMS[name]
     t = r.terms(q, v)
     scale = 1.0 + float(v @ v)
-    close(t["M"], ref.mass_matrix(p, q), rtol=1e-9)
-    close(t["h"], ref.bias(p, q, v), rtol=1e-9)
-    close(t["com"], ref.com(p, q), rtol=1e-12, atol_scale=1.0)
-    close(t["vcom"], ref.com_jacobian(p, q) @ v, rtol=1e-12, atol_scale=scale)
-    close(t["Jcom"], ref.com_jacobian(p, q), rtol=1e-12, atol_scale=1.0)
-    close(t["dJcom_v"], ref.com_dj_v(p, q, v), rtol=1e-11, atol_scale=scale)
-    for leg in (0, 1):
-        close(t["feet"][leg], ref.foot(p, q, leg), rtol=1e-12, atol_scale=1.0)
-        close(t["Jfeet"][leg], ref.foot_jacobian(p, q, leg), rtol=1e-12, atol_scale=1.0)
-        close(t["dJfeet_v"][leg], ref.foot_dj_v(p, q, v, leg), rtol=1e-11, atol_scale=scale)
+    check_terms(t, p, q, v)
     M, h, J, dJv = r.dynamics_terms(q, v, None)
     assert J is None and dJv is None
     close(M, t["M"], rtol=1e-12)

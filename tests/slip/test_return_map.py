@@ -303,6 +303,25 @@ def test_com_state_interpolation_matches_reference(case: str, d: float) -> None:
     assert np.all(f[1:-1] > 0)
 
 
+@pytest.mark.parametrize(("case", "d"), [("human-1m-5ms", 0.0), *DAMPED])
+def test_com_state_at_equals_the_vectorised_dense_output(case: str, d: float) -> None:
+    """The compiled scalar path is the same interpolation as ``com_state``, and clamps."""
+    p, apex, a = CASES[case]
+    step = simulate_step(p, apex, d, a, x0=0.3)
+    ts = np.concatenate([np.linspace(0.0, step.t_apex, 401), step.t_touchdown + step.stance_t,
+                         [step.t_touchdown, step.t_liftoff]])  # fmt: skip
+    ts = np.clip(ts, 0.0, step.t_apex)
+    pos, vel, acc = step.com_state(ts)
+    for i, t in enumerate(ts):
+        p1, v1, a1 = step.com_state_at(t)
+        np.testing.assert_allclose(p1, pos[i], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(v1, vel[i], rtol=0, atol=1e-11)
+        np.testing.assert_allclose(a1, acc[i], rtol=1e-12, atol=1e-9)
+    end = step.com_state(step.t_apex)
+    for got, want in zip(step.com_state_at(step.t_apex + 1.0), end, strict=True):
+        np.testing.assert_allclose(got, want, atol=1e-12)
+
+
 def test_com_state_flight_is_ballistic() -> None:
     p, apex, a = CASES["human-1m-5ms"]
     step = simulate_step(p, apex, 200.0, a, x0=1.0)

@@ -29,7 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from runlab.biped.model import TH, PlanarBiped, S
+from runlab.biped.kernel import CompiledDynamics, osc_affine
+from runlab.biped.model import TH, PlanarBiped
 from runlab.biped.simulate import FLIGHT
 from runlab.biped.trajectories import Blend, Quintic
 from runlab.biped.trunk import TrunkPID, stride_model
@@ -40,7 +41,6 @@ from runlab.slip.options import StanceOptions
 from runlab.slip.params import ApexState, SlipParams
 from runlab.slip.return_map import SlipStep, simulate_step
 
-_EYE7 = np.eye(7)
 _PLAN_OPTIONS = StanceOptions(allow_reversal=True)
 
 
@@ -70,6 +70,17 @@ class ControllerParams:
         Duration of the reference blends at switches [s].
     land_speed : float
         Downward foot speed at touchdown [m/s].
+    min_load : float
+        Smallest normal force commanded in the loading half of stance, as a fraction of
+        the body weight [-]. The SLIP's leg force is zero at touchdown, so an exact tracker
+        would command a zero normal force there and the unilateral contact could open on
+        any tracking error; the bound on the commanded COM acceleration,
+        ``ydd >= -g (1 - min_load)``, keeps the foot loaded. It is released at
+        mid-stance, so the robot lifts off with the SLIP.
+    lift_accel : float
+        Upward foot acceleration commanded at liftoff [m/s^2]. A foot that leaves the
+        ground at rest with zero commanded acceleration can fall straight back under the
+        tracking feedback; a positive start makes the unilateral liftoff consistent.
     trunk_control : bool
         Apply the momentum-based foot placement (Sec. IV-B).
     eigenvalues : tuple of float
@@ -84,6 +95,8 @@ class ControllerParams:
     lift_time: float = param(0.06, unit="s", lo=0.0, hi=1.0, lo_open=True)
     blend_time: float = param(0.04, unit="s", lo=0.0, hi=1.0, lo_open=True)
     land_speed: float = param(0.3, unit="m/s", lo=0.0, hi=5.0)
+    min_load: float = param(0.02, unit="-", lo=0.0, hi=0.5)
+    lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)
     trunk_control: bool = True
     eigenvalues: tuple[float, float, float] = (0.4, 0.45, 0.5)
     dx_limit: float = param(0.15, unit="m", lo=0.0, hi=0.5)
@@ -137,6 +150,10 @@ class SlipEmbeddingController:
         SLIP parameters (default :func:`biped_slip_params`).
     params
         Gains and shaping.
+    dynamics
+        Where the model terms come from: ``"compiled"`` (default,
+        :mod:`runlab.biped.kernel`) or ``"pinocchio"`` (:meth:`PlanarBiped.terms`); the
+        two agree to rounding.
     """
 
     def __init__(
@@ -145,9 +162,16 @@ class SlipEmbeddingController:
         targets: list[ApexState],
         slip: SlipParams | None = None,
         params: ControllerParams | None = None,
+        dynamics: str = "compiled",
     ) -> None:
         if not targets:
             raise InvalidParameter("targets", "[]", "a non-empty list of ApexState")
+        if dynamics == "compiled":
+            self._terms = CompiledDynamics(robot.params).terms
+        elif dynamics == "pinocchio":
+            self._terms = robot.terms
+        else:
+            raise InvalidParameter("dynamics", dynamics, "'compiled' or 'pinocchio'")
         self.robot = robot
         self.targets = list(targets)
         self.slip = slip or biped_slip_params(robot)
@@ -205,6 +229,11 @@ class SlipEmbeddingController:
         if self._foot_y is None or self._foot_y.t1 != t_td:
             self._foot_y = Quintic.fit(t, t_td, p0[1], v0[1], a0[1], 0.0, -self.p.land_speed, 0.0)
 
+    def _lift_trajectory(self, t: float, y0: float) -> Quintic:
+        """Secondary foot height after liftoff: up to ``clearance`` in ``lift_time``."""
+        return Quintic.fit(t, t + self.p.lift_time, y0, 0.0, self.p.lift_accel,
+                           max(self.p.clearance, y0), 0.0, 0.0)  # fmt: skip
+
     def _primary_foot(self, t):
         px, vx, ax = self._foot_x(t)
         py, vy, ay = self._foot_y(t)
@@ -228,9 +257,13 @@ class SlipEmbeddingController:
 
     def _slip_com(self, t):
         tau = t - self._plan_t0 - self._td_shift
-        tau = min(max(tau, 0.0), self._plan.t_apex)
-        pos, vel, acc = self._plan.com_state(tau)
-        return pos, vel, acc
+        return self._plan.com_state_at(tau)
+
+    def _loading(self, t: float) -> bool:
+        """In the first half of the planned SLIP stance."""
+        plan = self._plan
+        tau = t - self._plan_t0 - self._td_shift
+        return tau < 0.5 * (plan.t_touchdown + plan.t_liftoff)
 
     def _stance_refs(self):
         foot = self._stance_foot
@@ -279,8 +312,7 @@ class SlipEmbeddingController:
         self._foot_y = None
         self._fit_primary_foot(t, f, fv, np.zeros(2))
         sec = r.foot_position(q, 1 - self.primary)
-        self._lift = Quintic.fit(t, t + self.p.lift_time, sec[1], 0.0, 0.0, self.p.clearance,
-                                 0.0, 0.0)  # fmt: skip
+        self._lift = self._lift_trajectory(t, sec[1])
         self._install(t, q, v, self._flight_refs())
 
     def notify(self, event: str, t: float, q: np.ndarray, v: np.ndarray, leg: int) -> None:
@@ -314,8 +346,7 @@ class SlipEmbeddingController:
             self._foot_y = None
             self._fit_primary_foot(t, f, fv, np.zeros(2))
             sec = r.foot_position(q, leg)
-            self._lift = Quintic.fit(t, t + self.p.lift_time, sec[1], 0.0, 0.0,
-                                     self.p.clearance, 0.0, 0.0)  # fmt: skip
+            self._lift = self._lift_trajectory(t, sec[1])
             self._install(t, q, v, self._flight_refs())
 
     def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
@@ -349,24 +380,15 @@ class SlipEmbeddingController:
         if mode == FLIGHT and self._apex_pending and t >= self._plan_t0:
             self._stance_foot = None
             self._apex_update(t, q, v)
-        T = self.robot.terms(q, v)
+        T = self._terms(q, v)
         legs = (self.primary, 1 - self.primary)
-        Jw = np.vstack([T["Jcom"] - T["Jfeet"][leg] for leg in legs])
-        dJw_v = np.concatenate([T["dJcom_v"] - T["dJfeet_v"][leg] for leg in legs])
+        Jf_all, dJf_all = T["Jfeet"], T["dJfeet_v"]
+        Jw = np.vstack([T["Jcom"] - Jf_all[leg] for leg in legs])
+        dJw_v = np.concatenate([T["dJcom_v"] - dJf_all[leg] for leg in legs])
         w = np.concatenate([T["com"] - T["feet"][leg] for leg in legs])
         wd = Jw @ v
-        M, h = T["M"], T["h"]
-        Minv = np.linalg.inv(M)
-        if mode == FLIGHT:
-            A = Jw @ Minv @ S.T
-            b = -Jw @ Minv @ h + dJw_v
-        else:
-            Jf, dJf = T["Jfeet"][mode], T["dJfeet_v"][mode]
-            MJt = Minv @ Jf.T
-            Lam = np.linalg.inv(Jf @ MJt)
-            N = _EYE7 - MJt @ Lam @ Jf
-            A = Jw @ N @ Minv @ S.T
-            b = Jw @ (-N @ Minv @ h - MJt @ Lam @ dJf) + dJw_v
+        A, b = osc_affine(T["M"], T["h"], Jw, dJw_v, Jf_all, dJf_all, mode)
+        if mode != FLIGHT:
             c_ref, _, _ = self._slip_com(t)
             self.com_ref_log.append((t, float(c_ref[0]), float(c_ref[1])))
             err = float(np.linalg.norm(T["com"] - c_ref))
@@ -379,6 +401,9 @@ class SlipEmbeddingController:
             p, vv, a = r(t)
             ref[2 * i:2 * i + 2], ref_v[2 * i:2 * i + 2], ref_a[2 * i:2 * i + 2] = p, vv, a
         wdd = ref_a + self.p.kd * (ref_v - wd) + self.p.kp * (ref - w)
+        if mode != FLIGHT and self._loading(t):
+            # lambda_y = m (ydd_COM + g) with the stance foot fixed (w1 = r_COM - r_f1).
+            wdd[1] = max(wdd[1], -self.slip.gravity * (1.0 - self.p.min_load))
         try:
             return np.linalg.solve(A, wdd - b)
         except np.linalg.LinAlgError:

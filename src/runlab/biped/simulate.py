@@ -26,9 +26,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from runlab.biped import kernel
 from runlab.biped.contact import flight_acceleration, impact_map, stance_acceleration
 from runlab.biped.model import LEG_JOINTS, NQ, TH, PlanarBiped, Y, check_state
 from runlab.errors import InvalidParameter, StepFailure
+from runlab.hybrid import illinois
 from runlab.parameters import param, validate
 
 FLIGHT = -1
@@ -52,6 +54,13 @@ class SimOptions:
         Hip below this height is a failure [m].
     leg_margin : float
         ``a - b`` within this of 0 (extended) or pi (folded) is a failure [rad].
+    dynamics : str
+        ``"compiled"`` (default): the closed form of :mod:`runlab.biped.kernel`;
+        ``"pinocchio"``: the Pinocchio model, about 10 times slower, the same to rounding.
+    update_on_event : bool
+        Recompute the torque at a touchdown or liftoff inside a tick (a contact-triggered
+        update, as from a foot switch) instead of holding the previous mode's torque to
+        the end of the tick.
     """
 
     dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)
@@ -60,9 +69,14 @@ class SimOptions:
     max_pitch: float = param(math.radians(45.0), unit="rad", lo=0.0, hi=math.pi, lo_open=True)
     min_hip_height: float = param(0.15, unit="m", lo=0.0)
     leg_margin: float = param(0.03, unit="rad", lo=0.0, hi=0.5)
+    dynamics: str = "compiled"
+    update_on_event: bool = True
 
     def __post_init__(self) -> None:
         validate(self)
+        if self.dynamics not in ("compiled", "pinocchio"):
+            raise InvalidParameter("SimOptions.dynamics", self.dynamics,
+                                   "'compiled' or 'pinocchio'")  # fmt: skip
         if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or not (
             1 <= self.substeps <= 100
         ):
@@ -109,8 +123,8 @@ class BipedResult:
         return out
 
 
-class _Plant:
-    """Mode-dependent dynamics and event functions on (q, v) with a held torque."""
+class PinocchioPlant:
+    """Mode-dependent dynamics and event functions from the Pinocchio model (the reference)."""
 
     def __init__(self, robot: PlanarBiped) -> None:
         self.robot = robot
@@ -118,7 +132,7 @@ class _Plant:
     def accel(self, q, v, tau, mode):
         M, h, J, dJv = self.robot.dynamics_terms(q, v, None if mode == FLIGHT else mode)
         if mode == FLIGHT:
-            return flight_acceleration(M, h, tau), None
+            return flight_acceleration(M, h, tau), np.zeros(2)
         return stance_acceleration(M, h, J, dJv, tau)
 
     def rk4(self, q, v, h, tau, mode):
@@ -133,41 +147,67 @@ class _Plant:
         vn = v + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
         return qn, vn
 
-    def events(self, q, v, tau, mode) -> dict[str, float]:
-        """Event functions; each event fires when its value goes from > 0 to <= 0."""
+    def events(self, q, v, tau, mode) -> np.ndarray:
+        """Event values, named by :data:`EVENTS`; each fires going from > 0 to <= 0."""
         r = self.robot
         if mode == FLIGHT:
-            out = {f"touchdown{leg}": r.foot_position(q, leg)[1] for leg in (0, 1)}
-            out["apex"] = r.com_velocity(q, v)[1]
-            return out
+            return np.array([r.foot_position(q, 0)[1], r.foot_position(q, 1)[1],
+                             r.com_velocity(q, v)[1]])  # fmt: skip
         _, lam = self.accel(q, v, tau, mode)
-        swing = 1 - mode
-        return {"liftoff": lam[1], f"strike{swing}": r.foot_position(q, swing)[1]}
+        return np.array([lam[1], r.foot_position(q, 1 - mode)[1], 1.0])
+
+    def locate(self, q, v, h, tau, mode, k, g0, g1) -> float:
+        """Illinois search for the step length at which event ``k`` crosses zero."""
+        return illinois(lambda hm: self.events(*self.rk4(q, v, hm, tau, mode), tau, mode)[k],
+                        h, g0, g1)  # fmt: skip
+
+    def impact(self, q, v, leg):
+        M, _, J, _ = self.robot.dynamics_terms(q, v, leg)
+        return impact_map(M, J, v)[0]
+
+    def feet(self, q) -> np.ndarray:
+        return np.array([self.robot.foot_position(q, leg) for leg in (0, 1)])
 
 
-def _locate(plant: _Plant, q, v, tau, mode, h, key, g0, g1):
-    """Illinois search for the step length at which event ``key`` crosses zero."""
-    lo, hi, flo, fhi = 0.0, h, g0, g1
-    side = 0
-    for _ in range(60):
-        hm = (lo * fhi - hi * flo) / (fhi - flo)
-        if not (lo < hm < hi):
-            hm = 0.5 * (lo + hi)
-        qm, vm = plant.rk4(q, v, hm, tau, mode)
-        fm = plant.events(qm, vm, tau, mode)[key]
-        if fm > 0:
-            lo, flo = hm, fm
-            if side == 1:
-                fhi *= 0.5
-            side = 1
-        else:
-            hi, fhi = hm, fm
-            if side == -1:
-                flo *= 0.5
-            side = -1
-        if hi - lo < 1e-10:
-            break
-    return hi
+class CompiledPlant:
+    """The same plant through the compiled closed form of :mod:`runlab.biped.kernel`."""
+
+    def __init__(self, robot: PlanarBiped) -> None:
+        self.robot = robot
+        self.tab = kernel.tables(robot.params)
+
+    def accel(self, q, v, tau, mode):
+        qdd, lam, _ = kernel.accel(q, v, tau, mode, self.tab)
+        return qdd, lam
+
+    def rk4(self, q, v, h, tau, mode):
+        return kernel.rk4(q, v, h, tau, mode, self.tab)
+
+    def events(self, q, v, tau, mode) -> np.ndarray:
+        return kernel.events(q, v, tau, mode, self.tab)
+
+    def locate(self, q, v, h, tau, mode, k, g0, g1) -> float:
+        return kernel.locate(q, v, h, tau, mode, self.tab, k, g0, g1)
+
+    def impact(self, q, v, leg):
+        return kernel.impact(q, v, leg, self.tab)[0]
+
+    def feet(self, q) -> np.ndarray:
+        return kernel.all_terms(q, np.zeros(NQ), self.tab)[6]
+
+
+EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1", ""),
+          1: ("liftoff", "strike0", "")}  # fmt: skip
+"""Names of the three event values of each mode."""
+
+
+def make_plant(robot: PlanarBiped, dynamics: str = "compiled"):
+    """The simulator's plant: ``"compiled"`` (default, fast) or ``"pinocchio"`` (reference)."""
+    if dynamics == "compiled":
+        return CompiledPlant(robot)
+    if dynamics == "pinocchio":
+        return PinocchioPlant(robot)
+    raise InvalidParameter("dynamics", dynamics, "'compiled' or 'pinocchio'")
 
 
 def simulate(
@@ -213,14 +253,15 @@ def simulate(
     for leg in (0, 1):
         if robot.foot_position(q, leg)[1] <= 0.0:
             raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
-    plant = _Plant(robot)
+    plant = make_plant(robot, opt.dynamics)
     n_max = math.ceil(t_end / opt.dt) + 1
     T = np.empty(n_max)
     Q, V = np.empty((n_max, NQ)), np.empty((n_max, NQ))
     TAU, F = np.zeros((n_max, 4)), np.zeros((n_max, 2))
     MODE = np.full(n_max, FLIGHT, dtype=int)
     res = BipedResult(T, Q, V, TAU, F, MODE)
-    res.min_load = 0.01 * robot.total_mass * robot.params.gravity
+    weight = robot.total_mass * robot.params.gravity
+    res.min_load = 0.01 * weight
     mode, t, n = FLIGHT, 0.0, 0
     foot_anchor = None
     wall0 = time.perf_counter()
@@ -229,33 +270,45 @@ def simulate(
         res.failure, res.failure_message = reason, message
         res.failure_time, res.failure_state = tt, np.concatenate([q, v])
 
+    def notify(event: str, tt: float, leg: int) -> None:
+        try:
+            controller.notify(event, tt, q, v, leg)
+        except StepFailure as err:
+            fail(err.reason, str(err), tt)
+
+    def torque(tt: float):
+        try:
+            tq = np.asarray(controller.control(tt, q, v, mode), dtype=float)
+        except StepFailure as err:
+            fail(err.reason, str(err), tt)
+            return None
+        if tq.shape != (4,) or not math.isfinite(float(tq.sum())):
+            fail("non_finite_state", f"controller returned torques {tq}", tt)
+            return None
+        return tq
+
     try:
         controller.start(t, q, v)
     except StepFailure as err:
         fail(err.reason, str(err), t)
     while res.failure is None and t < t_end - 1e-12:
         T[n], Q[n], V[n], MODE[n] = t, q, v, mode
-        try:
-            tau = np.asarray(controller.control(t, q, v, mode), dtype=float)
-        except StepFailure as err:
-            fail(err.reason, str(err), t)
-            break
-        if tau.shape != (4,) or not np.all(np.isfinite(tau)):
-            fail("non_finite_state", f"controller returned torques {tau}", t)
+        tau = torque(t)
+        if tau is None:
             break
         if mode != FLIGHT:
             lam = plant.accel(q, v, tau, mode)[1]
             if lam[1] <= 0.0:
                 # The new torque unloads the foot at once: liftoff at the tick boundary.
                 res.events.append((t, "liftoff", mode))
-                controller.notify("liftoff", t, q, v, mode)
+                notify("liftoff", t, mode)
                 mode = FLIGHT
                 foot_anchor = None
                 MODE[n] = mode
-                try:
-                    tau = np.asarray(controller.control(t, q, v, mode), dtype=float)
-                except StepFailure as err:
-                    fail(err.reason, str(err), t)
+                if res.failure is not None:
+                    break
+                tau = torque(t)
+                if tau is None:
                     break
             else:
                 F[n] = lam
@@ -267,54 +320,62 @@ def simulate(
             h = min(h_sub, t_tick_end - t)
             g0 = plant.events(q, v, tau, mode)
             q1, v1 = plant.rk4(q, v, h, tau, mode)
-            if not (np.all(np.isfinite(q1)) and np.all(np.isfinite(v1))):
+            if not math.isfinite(float(q1.sum() + v1.sum())):  # NaN and inf propagate
                 fail("non_finite_state", "the state became non-finite", t)
                 break
             g1 = plant.events(q1, v1, tau, mode)
-            fired = [k for k in g1 if g0[k] > 0.0 and g1[k] <= 0.0]
+            fired = [k for k in range(3) if g0[k] > 0.0 and g1[k] <= 0.0]
             if not fired:
                 q, v, t = q1, v1, t + h
                 continue
             # Earliest event inside the step.
-            hits = {k: _locate(plant, q, v, tau, mode, h, k, g0[k], g1[k]) for k in fired}
-            key = min(hits, key=hits.get)
-            he = hits[key]
+            hits = {k: plant.locate(q, v, h, tau, mode, k, g0[k], g1[k]) for k in fired}
+            k = min(hits, key=hits.get)
+            he = hits[k]
+            key = EVENTS[mode][k]
             q, v = plant.rk4(q, v, he, tau, mode)
             t += he
+            switched = False
             if key.startswith("touchdown"):
                 leg = int(key[-1])
-                M, _, J, _ = robot.dynamics_terms(q, v, leg)
-                v, _ = impact_map(M, J, v)
+                v = plant.impact(q, v, leg)
                 mode = leg
-                foot_anchor = robot.foot_position(q, leg)
+                foot_anchor = plant.feet(q)[leg]
                 res.events.append((t, "touchdown", leg))
-                controller.notify("touchdown", t, q, v, leg)
+                notify("touchdown", t, leg)
+                switched = True
             elif key == "liftoff":
                 res.events.append((t, "liftoff", mode))
-                controller.notify("liftoff", t, q, v, mode)
+                notify("liftoff", t, mode)
                 mode = FLIGHT
                 foot_anchor = None
+                switched = True
             elif key == "apex":
                 res.events.append((t, "apex", -1))
                 res.apexes.append(
                     {"t": t, "q": q.copy(), "v": v.copy(), "com": robot.com(q),
                      "vcom": robot.com_velocity(q, v)}
                 )  # fmt: skip
-                controller.notify("apex", t, q, v, -1)
+                notify("apex", t, -1)
             else:  # swing strike
                 fail("swing_strike", f"swing foot {key[-1]} hit the ground in stance", t)
+            if switched and opt.update_on_event and res.failure is None:
+                tau = torque(t)
+                if tau is None:
+                    break
         if res.failure is not None:
             break
         # Checks at the end of the tick.
+        feet = plant.feet(q)
         if foot_anchor is not None:
-            drift = float(np.linalg.norm(robot.foot_position(q, mode) - foot_anchor))
+            drift = float(np.linalg.norm(feet[mode] - foot_anchor))
             res.max_constraint_drift = max(res.max_constraint_drift, drift)
         if abs(q[TH]) > opt.max_pitch:
             fail("pitch_limit", f"|pitch| = {math.degrees(abs(q[TH])):.1f} deg > "
                  f"{math.degrees(opt.max_pitch):.0f} deg", t)  # fmt: skip
         elif q[Y] < opt.min_hip_height:
             fail("hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m", t)
-        elif any(robot.foot_position(q, leg)[1] < -1e-6 for leg in (0, 1) if leg != mode):
+        elif any(feet[leg, 1] < -1e-6 for leg in (0, 1) if leg != mode):
             fail("foot_below_ground", "a free foot is below the ground", t)
         else:
             for leg, (ia, ib) in enumerate(LEG_JOINTS):
@@ -325,9 +386,7 @@ def simulate(
                     break
         if res.failure is None and mode != FLIGHT:
             lam = plant.accel(q, v, tau, mode)[1]
-            if lam[1] > 0.01 * robot.total_mass * robot.params.gravity and (
-                abs(lam[0]) > opt.friction * lam[1]
-            ):
+            if lam[1] > 0.01 * weight and abs(lam[0]) > opt.friction * lam[1]:
                 fail("friction_exceeded", f"|lambda_x|/lambda_y = {abs(lam[0]) / lam[1]:.2f} > "
                      f"mu = {opt.friction}", t)  # fmt: skip
         if progress is not None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 
 @dataclass(frozen=True)
@@ -48,16 +49,22 @@ class Quintic:
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity and acceleration at time ``t``."""
-        c = self.coeffs
-        if t >= self.t1:
-            s = self.t1 - self.t0
-            p = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))
-            return p, np.zeros_like(p), np.zeros_like(p)
-        s = max(t - self.t0, 0.0)
-        p = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))
-        v = c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])))
-        a = 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]))
-        return p, v, a
+        return _eval(self.coeffs, self.t0, self.t1, float(t))
+
+
+@njit(cache=True, nogil=True)
+def _eval(c, t0, t1, t):
+    n = c.shape[1]
+    p, v, a = np.empty(n), np.zeros(n), np.zeros(n)
+    held = t >= t1
+    s = t1 - t0 if held else max(t - t0, 0.0)
+    for j in range(n):
+        c0, c1, c2, c3, c4, c5 = c[0, j], c[1, j], c[2, j], c[3, j], c[4, j], c[5, j]
+        p[j] = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        if not held:
+            v[j] = c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))
+            a[j] = 2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))
+    return p, v, a
 
 
 class Blend:

@@ -121,7 +121,10 @@ def _summary(cfg, ctrl: SlipEmbeddingController, res: BipedResult, targets, wall
     n = len(apexes) - 1
     h_err = [height[k] - targets[k - 1].height for k in range(1, n + 1)]
     v_err = [speed[k] - targets[k - 1].speed for k in range(1, n + 1)]
-    over30 = next((k for k, p in enumerate(pitch) if abs(p) > 30.0), None)
+    # Strides completed (apexes reached) before |th| first exceeds 30 deg, from the time series.
+    beyond = np.flatnonzero(np.abs(res.q[:, TH]) > math.radians(30.0))
+    t30 = float(res.t[beyond[0]]) if beyond.size else None
+    over30 = None if t30 is None else sum(1 for a in apexes[1:] if a["t"] < t30)
     fr = res.friction_ratio
     from_15 = slice(15, None)
     stance = np.asarray(ctrl.stance_errors)
@@ -146,6 +149,7 @@ def _summary(cfg, ctrl: SlipEmbeddingController, res: BipedResult, targets, wall
         "apex_speed_error_max_m_per_s": max(map(abs, v_err), default=0.0),
         "apex_pitch_max_deg_from_step_15": max(map(abs, pitch[from_15]), default=None),
         "steps_before_pitch_30deg": over30,
+        "time_to_pitch_30deg_s": t30,
         "dx_u_m": [s.dx_u for s in ctrl.strides[: cfg.steps]],
         "com_tracking_rms_m": float(np.sqrt(np.mean(stance**2))) if stance.size else None,
         "max_friction_ratio": float(np.nanmax(fr)) if np.any(np.isfinite(fr)) else 0.0,

@@ -18,6 +18,8 @@ import math
 import numpy as np
 from numba import njit
 
+from runlab.hybrid import bracket_update, trial_point
+
 # Status codes returned by the compiled core; mapped to reasons in return_map.py.
 OK = 0
 COM_HITS_GROUND = 1
@@ -194,21 +196,10 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
             flo, fhi = f_prev, f_new
             side = 0
             for _ in range(100):
-                hm = (lo * fhi - hi * flo) / (fhi - flo)
-                if not (lo < hm < hi):
-                    hm = 0.5 * (lo + hi)
+                hm = trial_point(lo, hi, flo, fhi)
                 _dp_step(s, hm, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol)
                 fm = leg_force(ynew, k, l0, d, rdot_td)
-                if fm > 0.0:
-                    lo, flo = hm, fm
-                    if side == 1:
-                        fhi *= 0.5
-                    side = 1
-                else:
-                    hi, fhi = hm, fm
-                    if side == -1:
-                        flo *= 0.5
-                    side = -1
+                lo, hi, flo, fhi, side = bracket_update(lo, hi, flo, fhi, side, hm, fm)
                 if hi - lo <= 1e-15 * (1.0 + t) or fm == 0.0:
                     break
             _dp_step(s, hi, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol)

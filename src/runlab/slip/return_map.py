@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from runlab.errors import InvalidParameter, StepFailure
-from runlab.slip import _stance
+from runlab.slip import _dense, _stance
 from runlab.slip.model import (
     SPEED_ZERO_TOL,
     check_touchdown_angle,
@@ -270,6 +271,28 @@ class SlipStep:
             V[stance] = vi
             A[stance] = self._stance_accel(np.concatenate([pi_, vi], axis=1))
         return pos, vel, acc
+
+    @cached_property
+    def _dense_args(self) -> tuple:
+        p = self.params
+        return (
+            np.array([self.t_touchdown, self.t_liftoff, self.x0]),
+            np.array([self.apex.height, self.apex.speed]),
+            np.asarray(self.liftoff_state, dtype=float),
+            np.ascontiguousarray(self.stance_t, dtype=float),
+            np.ascontiguousarray(self.stance_states, dtype=float),
+            np.ascontiguousarray(self._stance_accel(self.stance_states)),
+            np.array([self.foot_x, p.stiffness, p.rest_length, self.damping, self.rdot_td,
+                      p.mass, p.gravity]),
+        )  # fmt: skip
+
+    def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`com_state` at one time, compiled and without input checks (hot path).
+
+        ``t`` is clamped to ``[0, t_apex]``. Returns ``pos, vel, acc``, each of shape (2,).
+        """
+        t = min(max(float(t), 0.0), self.t_apex)
+        return _dense.com_state_at(t, *self._dense_args)
 
     def sample(self, dt: float = 1e-3) -> dict[str, np.ndarray]:
         """Uniform samples of the step with all events included.

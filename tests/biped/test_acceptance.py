@@ -1,0 +1,88 @@
+"""The biped issue's acceptance runs (issue 3, "Done when"), on the paper's robot.
+
+Trunk control ON, ``m_l = 0.5 kg``, 0.8 m apex: 50 strides at 0-4 m/s with no fall, apex
+pitch under 0.5 deg from stride 15 on, apex height within 1 cm and speed within 0.05 m/s of
+the targets; the Fig. 5 transient without a fall; trunk control OFF: COM tracking under
+5 mm while the pitch drifts. Each 50-stride run takes about 3 s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from runlab.experiments.biped_run import BipedRunConfig, run
+
+
+def check_running(s: dict, steps: int) -> None:
+    assert not s["fell"], s["failure_message"]
+    assert s["steps_completed"] == steps
+    assert s["apex_height_error_max_m"] < 0.01
+    assert s["apex_speed_error_max_m_per_s"] < 0.05
+    assert s["com_tracking_rms_m"] < 5e-3
+    assert s["max_friction_ratio"] < 1.0
+    assert s["max_constraint_drift_m"] < 1e-6
+
+
+def check_events(result) -> None:
+    """One touchdown, one liftoff and one apex per stride, in that order; no re-contacts."""
+    body = [k for _, k, _ in result.sim.events if k in ("touchdown", "liftoff")]
+    assert body == ["touchdown", "liftoff"] * (len(body) // 2)
+    legs = [leg for _, k, leg in result.sim.events if k == "touchdown"]
+    assert legs == [i % 2 for i in range(len(legs))]  # the legs alternate
+    assert result.controller.k == body.count("liftoff")
+
+
+def _run(speed: float, steps: int = 50, **kw):
+    return run(BipedRunConfig(speed=speed, apex_height=0.8, steps=steps, link_mass=0.5, **kw))
+
+
+@pytest.mark.parametrize("speed", [0.0, 1.0, 2.0, 3.0, 4.0])
+def test_running_with_trunk_control_50_strides(speed):
+    r = _run(speed)
+    s = r.summary
+    check_running(s, 50)
+    check_events(r)
+    assert s["apex_pitch_max_deg_from_step_15"] < 0.5
+
+
+def test_fig5_transient_runs_50_strides():
+    r = run(BipedRunConfig(schedule="transient", steps=50))
+    s = r.summary
+    check_running(s, 50)
+    check_events(r)
+    # Every stride meets its own target, not just the last one.
+    np.testing.assert_allclose(s["apex_height"][1:], s["target_height"], atol=0.01)
+    np.testing.assert_allclose(s["apex_speed"][1:], s["target_speed"], atol=0.05)
+
+
+def test_trunk_control_off_tracks_the_slip_while_the_pitch_drifts():
+    r = _run(2.0, steps=60, trunk_control=False)
+    s = r.summary
+    assert s["com_tracking_rms_m"] < 5e-3
+    n30 = s["steps_before_pitch_30deg"]
+    assert n30 is not None and 10 < n30 < 60
+    # Until the pitch grows large, the apex targets are met: tracking ignores the trunk.
+    h = np.array(s["apex_height"][1 : n30 + 1])
+    v = np.array(s["apex_speed"][1 : n30 + 1])
+    assert np.max(np.abs(h - 0.8)) < 0.01 and np.max(np.abs(v - 2.0)) < 0.05
+    pitch = np.abs(s["apex_pitch_deg"][1 : n30 + 1])
+    assert np.all(np.diff(pitch) > 0)  # monotone drift
+    assert pitch[-1] <= 30.0 < math.degrees(np.max(np.abs(r.sim.q[:, 2])))
+
+
+def test_normal_force_is_kept_positive_while_loading():
+    """``min_load``: in the first half of each stance the foot carries >= 2% of the weight."""
+    r = _run(3.0, steps=6)
+    res, ctrl = r.sim, r.controller
+    weight = r.robot.total_mass * r.robot.params.gravity
+    events = [(t, k) for t, k, _ in res.events if k in ("touchdown", "liftoff")]
+    checked = 0
+    for (t_td, k1), (t_lo, k2) in zip(events[::2], events[1::2], strict=False):
+        assert (k1, k2) == ("touchdown", "liftoff")
+        first_half = (res.t > t_td) & (res.t < 0.5 * (t_td + t_lo)) & (res.mode >= 0)
+        assert np.all(res.force[first_half, 1] >= ctrl.p.min_load * weight * (1 - 1e-6))
+        checked += int(first_half.sum())
+    assert checked > 100
