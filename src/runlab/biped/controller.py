@@ -183,7 +183,7 @@ class SlipEmbeddingController:
         self.stance_errors: list[float] = []  # |r_COM - r_SLIP| per stance tick [m]
         self.stance_error_by_stride: dict[int, list[float]] = {}
         self.foot_errors: list[float] = []  # touchdown foot x vs target [m]
-        self.com_ref_log: list[tuple[float, float, float]] = []
+        self.com_ref_log: list[tuple[float, float, float]] = []  # (t, x, y) per control call
         self._guess = None
         self._apex_pending = False
         self._plan: SlipStep | None = None
@@ -388,9 +388,10 @@ class SlipEmbeddingController:
         w = np.concatenate([T["com"] - T["feet"][leg] for leg in legs])
         wd = Jw @ v
         A, b = osc_affine(T["M"], T["h"], Jw, dJw_v, Jf_all, dJf_all, mode)
+        # The COM reference: the SLIP stance in stance, the ballistic path from liftoff in flight.
+        c_ref = self._slip_com(t)[0] if mode != FLIGHT else self._ballistic(t)[0]
+        self.com_ref_log.append((t, float(c_ref[0]), float(c_ref[1])))
         if mode != FLIGHT:
-            c_ref, _, _ = self._slip_com(t)
-            self.com_ref_log.append((t, float(c_ref[0]), float(c_ref[1])))
             err = float(np.linalg.norm(T["com"] - c_ref))
             self.stance_errors.append(err)
             self.stance_error_by_stride.setdefault(self.k, []).append(err)
