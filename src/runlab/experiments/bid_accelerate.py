@@ -5,9 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from runlab.bid import BIDParams, simulate
-from runlab.bid.simulate import BIDRun
 from runlab.bid.steering import Piecewise
-from runlab.experiments.bid_common import base_summary
+from runlab.experiments.bid_common import ScenarioResult, base_summary
 
 
 @dataclass(frozen=True)
@@ -23,14 +22,7 @@ class Config:
 FAST = Config(t_phase=0.6)
 
 
-@dataclass
-class Result:
-    config: Config
-    run: BIDRun
-    summary: dict
-
-
-def run(config: Config = Config()) -> Result:
+def run(config: Config = Config()) -> ScenarioResult:
     """Simulate three phases of ``t_phase`` each; summary adds peak leg forces per phase."""
     c = config
     joy = Piecewise((0.0, c.t_phase, 2 * c.t_phase),
@@ -39,10 +31,10 @@ def run(config: Config = Config()) -> Result:
     s = base_summary(r, "accelerate")
     s["peak_leg_force_N"] = float(abs(r.force_leg).max()) if r.t.size else 0.0
     s["final_speed_m_per_s"] = float(r.vel[-1, 0]) if r.t.size else None
-    return Result(c, r, s)
+    return ScenarioResult(c, r, s)
 
 
-def plot(result: Result):
+def plot(result: ScenarioResult):
     from runlab.viz.bid_plots import plot_forces
 
     return plot_forces(result.run, "BID: accelerate forward, backward, then periodic (Fig. 7)")

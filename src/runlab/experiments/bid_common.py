@@ -3,11 +3,21 @@
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from runlab.bid.simulate import BIDRun
+
+
+@dataclass
+class ScenarioResult:
+    """A single-run BID scenario: its configuration, the run and the JSON-ready summary."""
+
+    config: object
+    run: BIDRun
+    summary: dict
 
 
 def base_summary(run: BIDRun, scenario: str) -> dict:

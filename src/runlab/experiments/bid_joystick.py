@@ -8,8 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runlab.bid import BIDParams, simulate
-from runlab.bid.simulate import BIDRun
-from runlab.experiments.bid_common import base_summary, sway_targets
+from runlab.experiments.bid_common import ScenarioResult, base_summary, sway_targets
 
 
 @dataclass(frozen=True)
@@ -40,14 +39,7 @@ class Config:
 FAST = Config(duration=2.0)
 
 
-@dataclass
-class Result:
-    config: Config
-    run: BIDRun
-    summary: dict
-
-
-def run(config: Config = Config()) -> Result:
+def run(config: Config = Config()) -> ScenarioResult:
     """Simulate; ``tracking_rms_m`` is the RMS touchdown CoM error to the joystick target.
 
     The target is the joystick's nominal CoM at the touchdown time plus the sway offset
@@ -63,10 +55,10 @@ def run(config: Config = Config()) -> Result:
     s["tracking_max_m"] = float(np.linalg.norm(err, axis=1).max()) if err.size else None
     d = r.pos[:, :2] - r.ref_pos
     s["tracking_rms_continuous_m"] = float(np.sqrt(np.mean(np.sum(d**2, axis=1))))
-    return Result(c, r, s)
+    return ScenarioResult(c, r, s)
 
 
-def plot(result: Result):
+def plot(result: ScenarioResult):
     from runlab.viz.bid_plots import plot_tracking
 
     return plot_tracking(result.run, "BID: joystick tracking (Fig. 8)")

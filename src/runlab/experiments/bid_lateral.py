@@ -8,8 +8,7 @@ import numpy as np
 
 from runlab.bid import BIDParams, simulate
 from runlab.bid.plant import WindowForce
-from runlab.bid.simulate import BIDRun
-from runlab.experiments.bid_common import base_summary
+from runlab.experiments.bid_common import ScenarioResult, base_summary
 
 
 @dataclass(frozen=True)
@@ -26,14 +25,7 @@ class Config:
 FAST = Config(duration=2.0)
 
 
-@dataclass
-class Result:
-    config: Config
-    run: BIDRun
-    summary: dict
-
-
-def run(config: Config = Config()) -> Result:
+def run(config: Config = Config()) -> ScenarioResult:
     c = config
     r = simulate(c.params, duration=c.duration, dt=c.dt,
                  external_force=WindowForce((0.0, c.force, 0.0), c.t_on))  # fmt: skip
@@ -43,10 +35,10 @@ def run(config: Config = Config()) -> Result:
     half = r.stances["t_td"] > 0.5 * c.duration
     s["steady_max_leg_length_m"] = float(ml[half].max()) if half.any() else None
     s["max_lateral_speed_m_per_s"] = float(np.abs(r.vel[:, 1]).max())
-    return Result(c, r, s)
+    return ScenarioResult(c, r, s)
 
 
-def plot(result: Result):
+def plot(result: ScenarioResult):
     from runlab.viz.bid_plots import plot_lateral
 
     return plot_lateral(result.run, f"BID: {result.config.force:g} N lateral force")

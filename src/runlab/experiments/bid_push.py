@@ -8,9 +8,8 @@ import numpy as np
 
 from runlab.bid import BIDParams, simulate
 from runlab.bid.plant import WindowForce
-from runlab.bid.simulate import BIDRun
 from runlab.bid.steering import constant
-from runlab.experiments.bid_common import base_summary, stride_periodicity
+from runlab.experiments.bid_common import ScenarioResult, base_summary, stride_periodicity
 
 AXES = {"x": 0, "y": 1, "z": 2}
 WINDOWS = ("before", "during", "after")
@@ -36,14 +35,7 @@ def fast(axis: str) -> Config:
     return Config(axis=axis, window=1.5)
 
 
-@dataclass
-class Result:
-    config: Config
-    run: BIDRun
-    summary: dict
-
-
-def run(config: Config = Config()) -> Result:
+def run(config: Config = Config()) -> ScenarioResult:
     c = config
     f = [0.0, 0.0, 0.0]
     f[AXES[c.axis]] = c.force
@@ -65,10 +57,10 @@ def run(config: Config = Config()) -> Result:
     s["periodicity_error"] = per
     s["mean_td_offset_m"] = offs
     s["force_N"] = f
-    return Result(c, r, s)
+    return ScenarioResult(c, r, s)
 
 
-def plot(result: Result):
+def plot(result: ScenarioResult):
     from runlab.viz.bid_plots import plot_push
 
     c = result.config
