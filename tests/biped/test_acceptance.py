@@ -86,3 +86,29 @@ def test_normal_force_is_kept_positive_while_loading():
         assert np.all(res.force[first_half, 1] >= ctrl.p.min_load * weight * (1 - 1e-6))
         checked += int(first_half.sum())
     assert checked > 100
+
+
+def test_heavy_legs_at_4_m_s_and_the_commanded_friction_cone():
+    """Fig. 4's heaviest legs (m_l = 2.5 kg) at its top speed: no fall, the legs keep away
+    from full extension, and the commanded ground force stays in the controller's cone."""
+    r = run(BipedRunConfig(speed=4.0, apex_height=0.8, steps=10, link_mass=2.5))
+    s = r.summary
+    check_running(s, 10)
+    check_events(r)
+    res = r.sim
+    stance = res.mode >= 0
+    mu_c = r.controller.p.command_friction
+    assert np.all(np.abs(res.force[stance, 0]) <= mu_c * res.force[stance, 1] + 1e-6)
+    legs = [np.linalg.norm(r.robot.foot_position(q, leg) - q[:2]) for q in res.q[::5]
+            for leg in (0, 1)]  # fmt: skip
+    assert max(legs) < 0.9  # 1.0 m is full extension
+
+
+def test_swing_foot_stays_within_reach_at_4_m_s():
+    r = _run(4.0, steps=6)
+    res, robot = r.sim, r.robot
+    flight = res.mode < 0
+    reach = r.controller.p.swing_reach
+    off = [abs(robot.com(q)[0] - robot.foot_position(q, leg)[0]) for q in res.q[flight][::3]
+           for leg in (0, 1)]  # fmt: skip
+    assert max(off) < reach + 0.05  # the tracking error on top of the path is small

@@ -5,10 +5,13 @@ Tasks (Eq. 14): ``w = [r_COM - r_f1; r_COM - r_f2]``, primary leg first.
 - Stance: the primary (stance) leg makes the COM track the SLIP COM trajectory in world
   coordinates; the secondary (swing) leg mirrors the primary horizontally,
   ``w2_x = -w1_x``, and holds its foot ``clearance`` above the ground.
-- Flight: the primary leg (the next stance leg) moves its foot along a quintic in the world
-  to the SLIP touchdown target, shifted by the trunk controller's ``dx_u``, arriving at the
-  SLIP's touchdown time with zero horizontal ground speed and a small downward speed. The
+- Flight: the primary leg (the next stance leg) moves its foot to the SLIP touchdown target,
+  shifted by the trunk controller's ``dx_u``, arriving at the SLIP's touchdown time with
+  zero horizontal ground speed and a small downward speed: a quintic in height, and in x a
+  brake-hover-retract path of quintics relative to the ballistic COM (``SwingPath``). The
   secondary (just lifted) leg mirrors it horizontally and lifts its foot to ``clearance``.
+- In stance the commanded COM acceleration keeps the implied ground force loaded while the
+  SLIP force builds up (``min_load``) and inside a friction cone (``command_friction``).
 - At liftoff the roles swap and the next SLIP stride is planned by ``deadbeat_step`` from the
   apex predicted from the (ballistic) liftoff state; at that apex the trunk PID gives ``dx_u``
   from the measured pitch (Sec. IV-B) and the foot target is updated.
@@ -32,7 +35,7 @@ import numpy as np
 from runlab.biped.kernel import CompiledDynamics, osc_affine
 from runlab.biped.model import TH, PlanarBiped
 from runlab.biped.simulate import FLIGHT
-from runlab.biped.trajectories import Blend, Quintic
+from runlab.biped.trajectories import Blend, Quintic, SwingPath
 from runlab.biped.trunk import TrunkPID, stride_model
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.parameters import param, validate
@@ -77,6 +80,19 @@ class ControllerParams:
         any tracking error; the bound on the commanded COM acceleration,
         ``ydd >= -g (1 - min_load)``, keeps the foot loaded. It is released at
         mid-stance, so the robot lifts off with the SLIP.
+    command_friction : float
+        The stance COM acceleration command is clipped so that the ground force it implies,
+        ``lambda = m (r_COM'' + g)`` with the stance foot fixed, stays inside a friction cone
+        of this coefficient [-]. The SLIP's own force lies well inside (``cot`` of the
+        touchdown angle, 0.45 at 4 m/s); what the clip removes are tracking corrections
+        right after touchdown, when the normal force is still small. Keep it below the
+        simulated ``mu``; ``inf`` turns the clip off.
+    swing_reach : float
+        Largest horizontal offset of the swing foot from the COM in flight [m]. Where one
+        quintic to the touchdown target would swing the foot further ahead (above about
+        2.5 m/s), the path brakes, hovers and retracts instead
+        (:class:`~runlab.biped.trajectories.SwingPath`); otherwise the leg, and the
+        mirrored secondary, would reach full extension.
     lift_accel : float
         Upward foot acceleration commanded at liftoff [m/s^2]. A foot that leaves the
         ground at rest with zero commanded acceleration can fall straight back under the
@@ -96,6 +112,8 @@ class ControllerParams:
     blend_time: float = param(0.04, unit="s", lo=0.0, hi=1.0, lo_open=True)
     land_speed: float = param(0.3, unit="m/s", lo=0.0, hi=5.0)
     min_load: float = param(0.02, unit="-", lo=0.0, hi=0.5)
+    command_friction: float = param(0.8, unit="-", lo=0.0, lo_open=True)
+    swing_reach: float = param(0.45, unit="m", lo=0.0, hi=2.0, lo_open=True)
     lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)
     trunk_control: bool = True
     eigenvalues: tuple[float, float, float] = (0.4, 0.45, 0.5)
@@ -192,7 +210,8 @@ class SlipEmbeddingController:
         self._td_shift = 0.0
         self._stance_foot = None
         self._lo_state = None  # (t, com, vcom) of the last liftoff / start
-        self._foot_x = None
+        self._foot_x = None  # SwingPath of the foot's x offset from the ballistic COM
+        self._foot_x_target = 0.0
         self._foot_y = None
         self._lift = None
         self._refs: list[_Ref] = []
@@ -223,11 +242,24 @@ class SlipEmbeddingController:
     def _fit_primary_foot(self, t: float, p0, v0, a0) -> None:
         plan = self._plan
         t_td = self._plan_t0 + plan.t_touchdown
-        x_target = plan.foot_x + self._dx_u
         t_td = max(t_td, t + 1e-3)
-        self._foot_x = Quintic.fit(t, t_td, p0[0], v0[0], a0[0], x_target, 0.0, 0.0)
+        self._fit_foot_x(t, t_td, p0[0], v0[0], a0[0])
         if self._foot_y is None or self._foot_y.t1 != t_td:
             self._foot_y = Quintic.fit(t, t_td, p0[1], v0[1], a0[1], 0.0, -self.p.land_speed, 0.0)
+
+    def _fit_foot_x(self, t: float, t_td: float, px: float, vx: float, ax: float) -> None:
+        """Horizontal foot path, as an offset from the ballistic COM (:class:`SwingPath`).
+
+        It ends at the touchdown target (``foot_x + dx_u``) with zero ground speed. The
+        offset is shaped (brake, hover, retract) so the foot does not swing far ahead of the
+        COM mid-flight, where the leg (and the mirrored secondary) would reach full extension.
+        """
+        c0, cv0, ca0 = self._ballistic(t)
+        c1, cv1, _ = self._ballistic(t_td)
+        self._foot_x_target = self._plan.foot_x + self._dx_u
+        self._foot_x = SwingPath.fit(t, t_td, px - c0[0], vx - cv0[0], ax - ca0[0],
+                                     self._foot_x_target - c1[0], -cv1[0],
+                                     self.p.swing_reach)  # fmt: skip
 
     def _lift_trajectory(self, t: float, y0: float) -> Quintic:
         """Secondary foot height after liftoff: up to ``clearance`` in ``lift_time``."""
@@ -235,9 +267,14 @@ class SlipEmbeddingController:
                            max(self.p.clearance, y0), 0.0, 0.0)  # fmt: skip
 
     def _primary_foot(self, t):
-        px, vx, ax = self._foot_x(t)
         py, vy, ay = self._foot_y(t)
-        return (np.array([px[0], py[0]]), np.array([vx[0], vy[0]]), np.array([ax[0], ay[0]]))
+        if t >= self._foot_x.t1:  # late touchdown: hold the target in the world
+            return (np.array([self._foot_x_target, py[0]]), np.array([0.0, vy[0]]),
+                    np.array([0.0, ay[0]]))  # fmt: skip
+        u, du, ddu = self._foot_x(t)
+        c, cv, ca = self._ballistic(t)
+        return (np.array([c[0] + u[0], py[0]]), np.array([cv[0] + du[0], vy[0]]),
+                np.array([ca[0] + ddu[0], ay[0]]))  # fmt: skip
 
     # ---------------------------------------------------------------- references
     def _flight_refs(self):
@@ -372,8 +409,7 @@ class SlipEmbeddingController:
         if self._stance_foot is None or t < self._plan_t0 + self._plan.t_touchdown:
             # Re-aim the primary foot from its current desired state.
             p, vv, a = self._primary_foot(t)
-            self._foot_x = Quintic.fit(t, self._foot_x.t1, p[0], vv[0], a[0],
-                                       plan.foot_x + self._dx_u, 0.0, 0.0)  # fmt: skip
+            self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
 
     def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
         """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick."""
@@ -402,9 +438,13 @@ class SlipEmbeddingController:
             p, vv, a = r(t)
             ref[2 * i:2 * i + 2], ref_v[2 * i:2 * i + 2], ref_a[2 * i:2 * i + 2] = p, vv, a
         wdd = ref_a + self.p.kd * (ref_v - wd) + self.p.kp * (ref - w)
-        if mode != FLIGHT and self._loading(t):
-            # lambda_y = m (ydd_COM + g) with the stance foot fixed (w1 = r_COM - r_f1).
-            wdd[1] = max(wdd[1], -self.slip.gravity * (1.0 - self.p.min_load))
+        if mode != FLIGHT:
+            # lambda = m (r_COM'' + g) with the stance foot fixed (w1 = r_COM - r_f1).
+            g = self.slip.gravity
+            if self._loading(t):
+                wdd[1] = max(wdd[1], -g * (1.0 - self.p.min_load))
+            limit = self.p.command_friction * max(wdd[1] + g, 0.0)
+            wdd[0] = min(max(wdd[0], -limit), limit)
         try:
             return np.linalg.solve(A, wdd - b)
         except np.linalg.LinAlgError:

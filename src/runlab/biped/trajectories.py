@@ -81,3 +81,52 @@ class Blend:
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self._q(t)
+
+
+class SwingPath:
+    """Horizontal swing-foot offset: one quintic, or brake, hover and retract quintics.
+
+    The foot starts with rate ``du0`` and must end with ``du1`` (opposite signs when the
+    foot swings forward and then matches the ground speed); one quintic between them
+    overshoots by about a quarter of ``|du| T``: 0.5 m at 4 m/s and 0.35 s of flight, which
+    puts the leg at full extension. When the quintic would leave ``|u| <= reach``, the rate
+    is instead brought to zero within ``tau`` (covering ``du0 tau / 2``), the foot hovers,
+    and it retracts to ``du1`` over the last ``tau`` (covering ``du1 tau / 2``), with the
+    longest ``tau`` (at most a third of the time) that keeps the hover points within reach.
+    Every junction matches position, rate and acceleration.
+    """
+
+    def __init__(self, segments: list[Quintic]) -> None:
+        self.segments = segments
+        self.t0, self.t1 = segments[0].t0, segments[-1].t1
+
+    @classmethod
+    def fit(cls, t0: float, t1: float, u0: float, du0: float, ddu0: float, u1: float,
+            du1: float, reach: float, min_shaping: float = 0.02) -> SwingPath:  # fmt: skip
+        """Path from ``(u0, du0, ddu0)`` at ``t0`` to ``(u1, du1, 0)`` at ``t1``."""
+        single = Quintic.fit(t0, t1, u0, du0, ddu0, u1, du1, 0.0)
+        T = t1 - t0
+        s = np.linspace(0.0, T, 65)
+        c = single.coeffs[:, 0]
+        peak = float(np.max(np.abs(np.polyval(c[::-1], s))))
+        if peak <= reach or T < 3.0 * min_shaping:
+            return cls([single])
+        tau = T / 3.0
+        for u, du in ((u0, du0), (u1, -du1)):
+            if du * u > 0.0 or abs(u) < reach:  # moving out, or room to move
+                tau = min(tau, 2.0 * max(reach - abs(u), 0.0) / max(abs(du), 1e-9))
+        tau = max(tau, min_shaping)
+        tb, tr = t0 + tau, t1 - tau
+        u_hold = u0 + 0.5 * du0 * tau
+        u_pre = u1 - 0.5 * du1 * tau
+        return cls([
+            Quintic.fit(t0, tb, u0, du0, ddu0, u_hold, 0.0, 0.0),
+            Quintic.fit(tb, tr, u_hold, 0.0, 0.0, u_pre, 0.0, 0.0),
+            Quintic.fit(tr, t1, u_pre, 0.0, 0.0, u1, du1, 0.0),
+        ])  # fmt: skip
+
+    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        for seg in self.segments[:-1]:
+            if t < seg.t1:
+                return seg(t)
+        return self.segments[-1](t)
