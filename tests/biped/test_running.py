@@ -120,3 +120,25 @@ def test_bad_inputs():
         simulate(robot, ctrl, bad, v0, 1.0)
     with pytest.raises(InvalidParameter, match="t_end"):
         simulate(robot, ctrl, q0, v0, -1.0)
+
+
+def test_controller_failure_at_an_event_stops_the_run_with_the_reason():
+    """A StepFailure raised while the controller handles an event ends the run cleanly."""
+    from runlab.errors import StepFailure
+
+    robot = PlanarBiped()
+    ctrl = SlipEmbeddingController(robot, [ApexState(0.8, 1.0)] * 3)
+    original = ctrl.notify
+
+    def notify(event, t, q, v, leg):
+        if event == "liftoff":
+            raise StepFailure("no_apex", "injected at liftoff", time=t)
+        original(event, t, q, v, leg)
+
+    ctrl.notify = notify
+    q0, v0 = initial_state(robot, ApexState(0.8, 1.0))
+    res = simulate(robot, ctrl, q0, v0, 2.0)
+    assert res.failure == "no_apex" and "injected" in res.failure_message
+    lo = [t for t, k, _ in res.events if k == "liftoff"]
+    assert len(lo) == 1 and res.failure_time == pytest.approx(lo[0])
+    assert res.failure_state.shape == (14,) and np.all(np.isfinite(res.failure_state))
