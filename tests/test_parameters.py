@@ -100,7 +100,9 @@ def test_check_value_bounds(field: str, value: float, ok: bool) -> None:
         assert info.value.allowed == describe_range(meta)
 
 
-@pytest.mark.parametrize("value", [math.nan, math.inf, -math.inf, True, False, None, "abc", [1.0]])
+@pytest.mark.parametrize(
+    "value", [math.nan, math.inf, -math.inf, True, False, None, "abc", "1.5", b"2", [1.0]]
+)
 def test_check_value_rejects_non_finite_and_non_numbers(value: object) -> None:
     with pytest.raises(InvalidParameter) as info:
         check_value("Demo.free", value, _meta(_Demo, "free"))

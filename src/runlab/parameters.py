@@ -68,12 +68,18 @@ def describe_range(meta: dict[str, Any]) -> str:
 
 
 def check_value(name: str, value: Any, meta: dict[str, Any]) -> float:
-    """Check one value against a field's metadata and return it as a float."""
+    """Check one value against a field's metadata and return it as a float.
+
+    Numbers (including numpy scalars) are accepted; strings, booleans and non-finite values
+    are not, even when ``float()`` would convert them.
+    """
+    if isinstance(value, str | bytes | bool):
+        raise InvalidParameter(name, value, describe_range(meta))
     try:
         v = float(value)
     except (TypeError, ValueError):
         raise InvalidParameter(name, value, describe_range(meta)) from None
-    if isinstance(value, bool) or not math.isfinite(v):
+    if not math.isfinite(v):
         raise InvalidParameter(name, value, describe_range(meta))
     lo, hi = meta["lo"], meta["hi"]
     bad_lo = v <= lo if meta["lo_open"] else v < lo
