@@ -51,6 +51,10 @@ def test_slip_gait_json(capsys):
     ],
 )
 def test_bad_input_is_one_line_nonzero(argv, needle, tmp_path):
+    assert_one_line_error(argv, needle, tmp_path)
+
+
+def assert_one_line_error(argv, needle, tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "runlab.cli", *argv, "--out", str(tmp_path)],
         capture_output=True, text=True, timeout=120,
@@ -72,3 +76,44 @@ def test_unreachable_target_warns(tmp_path, capsys):
     rc = main(["slip", "run", "--height", "0.1", "--speed", "5.0", "--steps", "1",
                "--no-plot", "--strict", "--out", str(tmp_path)])  # fmt: skip
     assert rc == 1
+
+
+def test_biped_run_json_files_and_animation(tmp_path, capsys):
+    gif = tmp_path / "run.gif"
+    rc = main(["biped", "run", "--speed", "1", "--steps", "2", "--out", str(tmp_path), "--json",
+               "--animate", str(gif)])  # fmt: skip
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out)
+    for key in ("steps_completed", "fell", "failure_reason", "apex_pitch_deg", "apex_height",
+                "apex_speed", "com_tracking_rms_m", "max_friction_ratio", "sim_time_s",
+                "wall_time_s"):  # fmt: skip
+        assert key in s
+    assert s["steps_completed"] == 2 and not s["fell"]
+    assert len(s["apex_height"]) == len(s["apex_speed"]) == len(s["apex_pitch_deg"]) == 3
+    assert s["config"]["trunk_control"] is True
+    assert (tmp_path / "biped_run_apex.png").stat().st_size > 10_000
+    assert (tmp_path / "biped_run_forces.png").stat().st_size > 10_000
+    assert gif.stat().st_size > 10_000
+
+
+def test_biped_run_without_trunk_control(tmp_path, capsys):
+    rc = main(["biped", "run", "--speed", "2", "--steps", "2", "--no-trunk-control",
+               "--out", str(tmp_path), "--json"])  # fmt: skip
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["config"]["trunk_control"] is False
+    assert all(dx == 0.0 for dx in s["dx_u_m"])
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["biped", "run", "--link-mass", "-1"], "BipedParams.link_mass"),
+        (["biped", "run", "--steps", "0"], "--steps"),
+        (["biped", "run", "--schedule", "zigzag"], "--schedule"),
+        (["biped", "run", "--eigenvalues", "0.4", "0.5", "1.5"], "eigenvalues"),
+        (["biped", "run", "--apex-height", "0.2"], "apex"),
+    ],
+)
+def test_biped_bad_input_is_one_line_nonzero(argv, needle, tmp_path):
+    assert_one_line_error(argv, needle, tmp_path)

@@ -15,3 +15,20 @@ def test_slip_demo_fast(tmp_path):
     paths = slip_demo.write(result, summary, tmp_path)
     assert json.loads(open(paths["summary"]).read())["steps_completed"] == 10
     assert (tmp_path / "slip_demo.png").stat().st_size > 10_000
+
+
+def test_biped_trunk_comparison_writes_figure_and_summary(tmp_path):
+    import json
+
+    from runlab.experiments import biped_run
+
+    on, off, summary = biped_run.compare_trunk_control(steps=6)
+    paths = biped_run.write_comparison(on, off, summary, tmp_path)
+    assert json.loads((tmp_path / "biped_trunk_on_off.json").read_text()) == json.loads(
+        json.dumps(summary))
+    assert (tmp_path / "biped_trunk_on_off.png").stat().st_size > 10_000
+    assert paths["figure"].endswith(".png")
+    p_on = summary["trunk_control_on"]["apex_pitch_deg"]
+    p_off = summary["trunk_control_off"]["apex_pitch_deg"]
+    assert len(p_on) == len(p_off) == 7
+    assert abs(p_off[-1]) > 10 * abs(p_on[-1]) and abs(p_off[-1]) > 1.0

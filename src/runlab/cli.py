@@ -268,6 +268,14 @@ def _cmd_demo(args: argparse.Namespace) -> int:
           f"{s['real_time_factor']:.2f}")  # fmt: skip
     for kind, path in bpaths.items():
         print(f"  {kind}: {path}")
+    on, off, cmp_summary = biped_run.compare_trunk_control()
+    cpaths = biped_run.write_comparison(on, off, cmp_summary, args.out)
+    off_s = cmp_summary["trunk_control_off"]
+    print(f"Biped at 2 m/s, trunk control on vs off: without it |pitch| > 30 deg after "
+          f"{off_s['steps_before_pitch_30deg']} strides (COM tracking RMS "
+          f"{off_s['com_tracking_rms_m']:.2e} m)")  # fmt: skip
+    for kind, path in cpaths.items():
+        print(f"  {kind}: {path}")
     from runlab.cli_bid import bid_main_job
 
     print("BID 3D point-mass running (Englsberger et al.): joystick and push-y scenarios")

@@ -100,7 +100,7 @@ class ControllerParams:
     trunk_control : bool
         Apply the momentum-based foot placement (Sec. IV-B).
     eigenvalues : tuple of float
-        Desired eigenvalues of the 3x3 apex-to-apex closed loop.
+        Desired eigenvalues of the 3x3 apex-to-apex closed loop, each in (-1, 1).
     dx_limit : float
         Saturation of the foot-placement offset [m].
     """
@@ -121,6 +121,16 @@ class ControllerParams:
 
     def __post_init__(self) -> None:
         validate(self)
+        eig = self.eigenvalues
+        ok = isinstance(eig, tuple | list) and len(eig) == 3 and all(
+            isinstance(x, int | float) and not isinstance(x, bool) and -1.0 < x < 1.0
+            for x in eig
+        )
+        if not ok:
+            raise InvalidParameter(
+                "ControllerParams.eigenvalues", eig, "three real numbers in (-1, 1), a stable loop"
+            )
+        object.__setattr__(self, "eigenvalues", tuple(float(x) for x in eig))
 
 
 @dataclass

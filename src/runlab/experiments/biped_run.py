@@ -182,3 +182,40 @@ def write(result: BipedRun, out_dir: str | Path, stem: str = "biped_run",
 
         paths["animation"] = str(animate_biped(result, animate))
     return paths
+
+
+def compare_trunk_control(speed: float = 2.0, apex_height: float = 0.8, steps: int = 40,
+                          link_mass: float = 0.5) -> tuple[BipedRun, BipedRun, dict]:  # fmt: skip
+    """The same constant-speed run with and without the momentum-based foot placement.
+
+    Returns ``(on, off, summary)``; the summary holds both runs' apex pitch and COM tracking,
+    and the strides the uncontrolled trunk lasts before ``|th| > 30 deg``.
+    """
+    on = run(BipedRunConfig(speed=speed, apex_height=apex_height, steps=steps,
+                            link_mass=link_mass))  # fmt: skip
+    off = run(BipedRunConfig(speed=speed, apex_height=apex_height, steps=steps,
+                             link_mass=link_mass, trunk_control=False))  # fmt: skip
+    keys = ("steps_completed", "fell", "failure_reason", "apex_pitch_deg", "com_tracking_rms_m",
+            "apex_height_error_max_m", "apex_speed_error_max_m_per_s",
+            "steps_before_pitch_30deg", "time_to_pitch_30deg_s")  # fmt: skip
+    summary = {
+        "speed_m_per_s": speed, "apex_height_m": apex_height, "steps": steps,
+        "link_mass_kg": link_mass,
+        "trunk_control_on": {k: on.summary[k] for k in keys},
+        "trunk_control_off": {k: off.summary[k] for k in keys},
+    }  # fmt: skip
+    return on, off, summary
+
+
+def write_comparison(on: BipedRun, off: BipedRun, summary: dict, out_dir: str | Path,
+                     stem: str = "biped_trunk_on_off") -> dict:  # fmt: skip
+    """Write ``<stem>.png`` (apex pitch and pitch over time, on and off) and ``<stem>.json``."""
+    from runlab.viz.biped_plots import plot_trunk_comparison
+    from runlab.viz.style import save
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fig = save(plot_trunk_comparison(on, off), out / f"{stem}.png")
+    js = out / f"{stem}.json"
+    js.write_text(json.dumps(summary, indent=2))
+    return {"figure": str(fig), "summary": str(js)}

@@ -49,3 +49,26 @@ def plot_forces(run) -> plt.Figure:
     axes[2].set_ylabel("pitch [deg]")
     axes[2].set_xlabel("t [s]")
     return fig
+
+
+def plot_trunk_comparison(on, off) -> plt.Figure:
+    """Trunk pitch with and without the momentum-based foot placement: at every apex, and
+    over time, with the 30 deg mark."""
+    fig, axes = plt.subplots(2, 1, figsize=(8, 6.5), layout="constrained")
+    for run, label, style in ((on, "trunk control on", ".-"), (off, "trunk control off", "x-")):
+        p = run.summary["apex_pitch_deg"]
+        axes[0].plot(np.arange(len(p)), p, style, label=label)
+        axes[1].plot(run.sim.t, run.sim.q[:, 2] * RAD2DEG, lw=0.8, label=label)
+    for ax in axes:
+        ax.axhline(30.0, color="0.5", lw=0.6, ls="--")
+        ax.axhline(-30.0, color="0.5", lw=0.6, ls="--")
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.set_ylabel("pitch [deg]")
+    axes[0].set_xlabel("apex k")
+    axes[1].set_xlabel("t [s]")
+    axes[0].legend(fontsize=8)
+    c = on.summary["config"]
+    n30 = off.summary["steps_before_pitch_30deg"]
+    fig.suptitle(f"Planar biped at {c['speed_m_per_s']:g} m/s, apex {c['apex_height_m']:g} m: "
+                 f"without trunk control |pitch| > 30 deg after {n30} strides")  # fmt: skip
+    return fig
