@@ -60,7 +60,9 @@ class SimOptions:
     update_on_event : bool
         Recompute the torque at a touchdown or liftoff inside a tick (a contact-triggered
         update, as from a foot switch) instead of holding the previous mode's torque to
-        the end of the tick.
+        the end of the tick. Holding it is the stricter zero-order hold, but a flight
+        torque held into stance can unload the foot right after the impact: with it off,
+        the Fig. 5 transient fails at stride 29 (``no_apex``, a bounce at 4 m/s).
     """
 
     dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)
