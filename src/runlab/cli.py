@@ -212,6 +212,26 @@ def _cmd_biped_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_biped_sweep(args: argparse.Namespace) -> int:
+    from runlab.experiments import biped_sweep
+
+    cfg = biped_sweep.SweepConfig(
+        speeds=tuple(args.speeds), link_masses=tuple(args.link_masses),
+        apex_height=args.apex_height, steps=args.steps, settle=args.settle,
+        trunk_control=not args.no_trunk_control,
+    )  # fmt: skip
+    n = len(cfg.speeds) * len(cfg.link_masses)
+    with _progress(n, "biped sweep cells", not args.json) as update:
+        result = biped_sweep.sweep(cfg, jobs=args.jobs, progress=update)
+    paths = biped_sweep.write(result, args.out)
+    _emit(result, paths, args.json)
+    if not args.json:
+        for c in result["cells"]:
+            dev = "fell" if c["fell"] else f"{c['pitch_deviation_deg']:.4f} deg"
+            print(f"  m_l {c['link_mass_kg']:g} kg, {c['speed_m_per_s']:g} m/s: {dev}")
+    return 0 if result["all_completed"] else 1
+
+
 def _add_biped_commands(sub) -> None:
     biped = sub.add_parser("biped", help="full-order planar biped running SLIP-like")
     bsub = biped.add_subparsers(dest="biped_command", metavar="SUBCOMMAND", parser_class=_Parser)
@@ -238,6 +258,30 @@ def _add_biped_commands(sub) -> None:
     run.add_argument("--json", action="store_true", help="print the summary to stdout")
     run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
     run.set_defaults(func=_cmd_biped_run)
+
+    sw = bsub.add_parser(
+        "sweep",
+        help="steady-state pitch deviation over speeds and link masses (Fig. 4)",
+        description="Run the biped at constant apex targets over a grid of speeds and link "
+        "masses and report the largest apex pitch after the first strides (Fig. 4).",
+    )
+    sw.add_argument("--speeds", type=_finite("--speeds"), nargs="+",
+                    default=[0.0, 1.0, 2.0, 3.0, 4.0], help="[m/s] [default: 0 1 2 3 4]")
+    sw.add_argument("--link-masses", type=_finite("--link-masses"), nargs="+",
+                    default=[0.25, 0.5, 1.0, 1.5, 2.0, 2.5],
+                    help="[kg] [default: 0.25 0.5 1 1.5 2 2.5]")
+    sw.add_argument("--apex-height", type=_finite("--apex-height"), default=0.8,
+                    help="[m] [default: 0.8]")
+    sw.add_argument("--steps", type=_positive_int, default=50,
+                    help="strides per cell [default: 50]")  # fmt: skip
+    sw.add_argument("--settle", type=int, default=15,
+                    help="first stride counted in the deviation [default: 15]")
+    sw.add_argument("--no-trunk-control", action="store_true")
+    sw.add_argument("--jobs", type=_positive_int, default=1,
+                    help="worker processes [default: 1]")
+    sw.add_argument("--out", default="results", help="output folder [default: results]")
+    sw.add_argument("--json", action="store_true", help="print the summary to stdout")
+    sw.set_defaults(func=_cmd_biped_sweep)
 
 
 # ---------------------------------------------------------------- demo

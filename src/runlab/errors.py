@@ -10,7 +10,16 @@ from typing import Any
 
 
 class RunlabError(Exception):
-    """Base class of all errors raised by runlab."""
+    """Base class of all errors raised by runlab.
+
+    Subclasses record their constructor arguments in ``_args`` so that errors survive
+    pickling, e.g. on their way back from a worker process.
+    """
+
+    _args: tuple = ()
+
+    def __reduce__(self):
+        return (type(self), self._args, self.__dict__)
 
 
 class InvalidParameter(RunlabError, ValueError):
@@ -31,6 +40,7 @@ class InvalidParameter(RunlabError, ValueError):
         self.value = value
         self.allowed = allowed
         super().__init__(f"{name} = {value!r} is invalid: it must be {allowed}")
+        self._args = (name, value, allowed)
 
 
 class StepFailure(RunlabError):
@@ -60,6 +70,7 @@ class StepFailure(RunlabError):
         self.state = state
         where = f" at t = {time:.6g} s" if time is not None else ""
         super().__init__(f"{reason}: {message}{where}")
+        self._args = (reason, message, time, state)
 
 
 class UnreachableTarget(StepFailure):
@@ -71,3 +82,4 @@ class UnreachableTarget(StepFailure):
     def __init__(self, message: str, closest: Any = None) -> None:
         self.closest = closest
         super().__init__("unreachable_target", message)
+        self._args = (message, closest)

@@ -32,6 +32,7 @@ class InfeasiblePlan(StepFailure):
 
     def __init__(self, reason: str, message: str) -> None:
         super().__init__(reason, message)
+        self._args = (reason, message)
 
 
 def vertical_boundary_matrix(T_s: float) -> np.ndarray:
