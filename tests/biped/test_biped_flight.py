@@ -102,3 +102,50 @@ def test_centroidal_angular_momentum_is_constant(flight):
     )
     np.testing.assert_allclose(L, L_ref, rtol=1e-10, atol=1e-10)
     assert np.max(np.abs(L - L[0])) <= 1e-8 * max(1.0, abs(L[0]))
+
+
+class _ZeroTorque:
+    """A controller that commands nothing (the simulator's passive plant)."""
+
+    def start(self, t, q, v):
+        pass
+
+    def control(self, t, q, v, mode):
+        return np.zeros(4)
+
+    def notify(self, event, t, q, v, leg):
+        pass
+
+
+@pytest.mark.parametrize("dynamics", ["compiled", "pinocchio"])
+def test_simulator_passive_flight_matches_a_reference_integration(dynamics):
+    """``simulate`` (fixed-step RK4 at 1 kHz, either backend) with zero torque follows a
+    DOP853 integration of Eq. (9), and keeps the energy and the centroidal angular momentum."""
+    from runlab.biped.simulate import SimOptions, simulate
+
+    r, p = robot("heavy_links"), PARAMS["heavy_links"]
+    q0 = standing_configuration(p, hip_height=1.3, leg_length=0.7, pitch=0.05)
+    q0[3:] += np.array([0.3, -0.2, -0.4, 0.1])
+    v0 = np.array([1.5, 2.0, 0.6, 1.0, -0.8, -1.0, 0.6])
+    t_end = 0.3
+    zero = np.zeros(4)
+
+    def rhs(_t, s):
+        q, v = s[:7], s[7:]
+        return np.concatenate([v, flight_acceleration(r.mass_matrix(q), r.bias_forces(q, v), zero)])
+
+    times = np.linspace(0.0, t_end, 16)
+    sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([q0, v0]), method="DOP853",
+                    rtol=1e-11, atol=1e-12, t_eval=times)  # fmt: skip
+    res = simulate(r, _ZeroTorque(), q0, v0, t_end, options=SimOptions(dynamics=dynamics))
+    assert res.failure is None and not any(k == "touchdown" for _, k, _ in res.events)
+    assert np.ptp(res.q[:, 2]) > 0.05  # the legs' motion turns the trunk
+    for k, tk in enumerate(times):
+        j = int(np.argmin(np.abs(res.t - tk)))
+        assert abs(res.t[j] - tk) < 1e-9
+        np.testing.assert_allclose(res.q[j], sol.y[:7, k], atol=1e-8)
+        np.testing.assert_allclose(res.v[j], sol.y[7:, k], atol=1e-7)
+    e = [r.energy(q, v) for q, v in zip(res.q, res.v, strict=True)]
+    L = [r.centroidal_angular_momentum(q, v) for q, v in zip(res.q, res.v, strict=True)]
+    assert np.ptp(e) < 1e-7 * abs(e[0])
+    assert np.ptp(L) < 1e-9 * max(1.0, abs(L[0]))
