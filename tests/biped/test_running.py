@@ -142,3 +142,40 @@ def test_controller_failure_at_an_event_stops_the_run_with_the_reason():
     lo = [t for t, k, _ in res.events if k == "liftoff"]
     assert len(lo) == 1 and res.failure_time == pytest.approx(lo[0])
     assert res.failure_state.shape == (14,) and np.all(np.isfinite(res.failure_state))
+
+
+@pytest.mark.parametrize("low_leg", [0, 1])
+def test_the_lower_foot_lands_first_and_is_stopped_by_the_impact(low_leg):
+    """A passive drop with one leg longer: the simulator locates that foot's touchdown (not
+    the other's), applies the plastic impact (its velocity becomes zero), and pins it."""
+    from runlab.biped import standing_configuration
+
+    class Passive:
+        def start(self, t, q, v):
+            pass
+
+        def control(self, t, q, v, mode):
+            return np.zeros(4)
+
+        def notify(self, event, t, q, v, leg):
+            self.last = (event, t, q.copy(), v.copy(), leg)
+
+    robot = PlanarBiped()
+    q0 = standing_configuration(robot.params, hip_height=0.9, leg_length=0.6)
+    L = 0.8
+    phi = math.acos(L / (2 * robot.params.link_length))
+    ia, ib = (3, 4) if low_leg == 0 else (5, 6)
+    q0[ia], q0[ib] = -math.pi / 2 + phi, -math.pi / 2 - phi
+    v0 = np.zeros(7)
+    v0[0], v0[1] = 0.5, -1.0
+    ctrl = Passive()
+    res = simulate(robot, ctrl, q0, v0, 0.3, stop=lambda: getattr(ctrl, "last", None) is not None)
+    td = [(t, leg) for t, k, leg in res.events if k == "touchdown"]
+    assert td and td[0][1] == low_leg
+    event, t_td, q, v, leg = ctrl.last
+    assert t_td == pytest.approx(td[0][0])
+    assert event == "touchdown" and leg == low_leg
+    assert abs(robot.foot_position(q, leg)[1]) < 1e-9
+    np.testing.assert_allclose(robot.foot_jacobian(q, leg) @ v, 0.0, atol=1e-10)
+    assert robot.foot_position(q, 1 - leg)[1] > 0.1
+
