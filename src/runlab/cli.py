@@ -72,6 +72,12 @@ def _progress(total: int, description: str, enabled: bool):
         yield lambda n: bar.update(task, completed=n)
 
 
+def add_output_args(parser: argparse.ArgumentParser) -> None:
+    """The ``--out`` folder and ``--json`` flag every run command has."""
+    parser.add_argument("--out", default="results", help="output folder [default: results]")
+    parser.add_argument("--json", action="store_true", help="print the summary to stdout")
+
+
 def _emit(summary: dict, paths: dict[str, str], as_json: bool) -> None:
     if as_json:
         print(json.dumps(summary, indent=2))
@@ -254,8 +260,7 @@ def _add_biped_commands(sub) -> None:
                      help="constant target, or the 50-step transient of Fig. 5")  # fmt: skip
     run.add_argument("--eigenvalues", type=_finite("--eigenvalues"), nargs=3,
                      help="closed-loop eigenvalues of the trunk PID [default: 0.4 0.45 0.5]")
-    run.add_argument("--out", default="results", help="output folder [default: results]")
-    run.add_argument("--json", action="store_true", help="print the summary to stdout")
+    add_output_args(run)
     run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
     run.set_defaults(func=_cmd_biped_run)
 
@@ -279,8 +284,7 @@ def _add_biped_commands(sub) -> None:
     sw.add_argument("--no-trunk-control", action="store_true")
     sw.add_argument("--jobs", type=_positive_int, default=1,
                     help="worker processes [default: 1]")
-    sw.add_argument("--out", default="results", help="output folder [default: results]")
-    sw.add_argument("--json", action="store_true", help="print the summary to stdout")
+    add_output_args(sw)
     sw.set_defaults(func=_cmd_biped_sweep)
 
 
@@ -361,8 +365,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--steps", type=_positive_int, default=10,
                      help="number of steps for a constant target [default: 10]")  # fmt: skip
     run.add_argument("--schedule", help="TOML schedule file, or 'transient' (Fig. 5)")
-    run.add_argument("--out", default="results", help="output folder [default: results]")
-    run.add_argument("--json", action="store_true", help="print the summary to stdout")
+    add_output_args(run)
     run.add_argument("--no-plot", action="store_true", help="skip the figure")
     run.add_argument("--strict", action="store_true",
                      help="stop at the first unreachable target instead of applying the "

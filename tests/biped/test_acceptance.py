@@ -35,8 +35,9 @@ def check_events(result) -> None:
     assert result.controller.k == body.count("liftoff")
 
 
-def _run(speed: float, steps: int = 50, **kw):
-    return run(BipedRunConfig(speed=speed, apex_height=0.8, steps=steps, link_mass=0.5, **kw))
+def _run(speed: float, steps: int = 50, link_mass: float = 0.5, **kw):
+    return run(BipedRunConfig(speed=speed, apex_height=0.8, steps=steps, link_mass=link_mass,
+                              **kw))  # fmt: skip
 
 
 @pytest.mark.parametrize("speed", [0.0, 1.0, 2.0, 3.0, 4.0])
@@ -91,7 +92,7 @@ def test_normal_force_is_kept_positive_while_loading():
 def test_heavy_legs_at_4_m_s_and_the_commanded_friction_cone():
     """Fig. 4's heaviest legs (m_l = 2.5 kg) at its top speed: no fall, the legs keep away
     from full extension, and the commanded ground force stays in the controller's cone."""
-    r = run(BipedRunConfig(speed=4.0, apex_height=0.8, steps=10, link_mass=2.5))
+    r = _run(4.0, steps=10, link_mass=2.5)
     s = r.summary
     check_running(s, 10)
     check_events(r)

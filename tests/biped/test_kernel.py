@@ -39,7 +39,9 @@ def test_compiled_terms_match_reference_and_pinocchio(name, q, v):
     check_terms(t, p, q, v)
     for key, val in pin_t.items():
         close(t[key], val, rtol=1e-11, atol_scale=scale)
-    close(kernel.feet_y(q, kernel.tables(p)), t["feet"][:, 1], rtol=1e-12, atol_scale=1.0)
+    tab = kernel.tables(p)
+    close(kernel.feet(q, tab), t["feet"], rtol=1e-12, atol_scale=1.0)
+    close(kernel.com_velocity(q, v, tab), t["vcom"], rtol=1e-12, atol_scale=scale)
 
 
 @pytest.mark.parametrize("name", ["paper", "custom"])

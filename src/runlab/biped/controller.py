@@ -225,6 +225,7 @@ class SlipEmbeddingController:
         self._foot_y = None
         self._lift = None
         self._refs: list[_Ref] = []
+        self._slip_cache: tuple = (None, None, None, None)  # (t, plan, td_shift, state)
 
     # ---------------------------------------------------------------- planning
     def _target(self) -> ApexState:
@@ -302,15 +303,22 @@ class SlipEmbeddingController:
 
         return primary, secondary
 
+    def _plan_time(self, t: float) -> float:
+        """Time in the planned SLIP step, re-anchored to the actual touchdown."""
+        return t - self._plan_t0 - self._td_shift
+
     def _slip_com(self, t):
-        tau = t - self._plan_t0 - self._td_shift
-        return self._plan.com_state_at(tau)
+        # The stance references and the log ask for the same instant several times a tick.
+        t0, plan, shift, state = self._slip_cache
+        if not (t0 == t and plan is self._plan and shift == self._td_shift):
+            state = self._plan.com_state_at(self._plan_time(t))
+            self._slip_cache = (t, self._plan, self._td_shift, state)
+        return state
 
     def _loading(self, t: float) -> bool:
         """In the first half of the planned SLIP stance."""
         plan = self._plan
-        tau = t - self._plan_t0 - self._td_shift
-        return tau < 0.5 * (plan.t_touchdown + plan.t_liftoff)
+        return self._plan_time(t) < 0.5 * (plan.t_touchdown + plan.t_liftoff)
 
     def _stance_refs(self):
         foot = self._stance_foot

@@ -174,6 +174,78 @@ def _cho_solve(L, b):
 
 
 @_jit
+def feet(q, tab):
+    """Positions of both feet [m], shape (2, 2)."""
+    Cfoot, D = tab[4], tab[5]
+    phi = D @ q
+    phi[0] += 0.5 * math.pi
+    cs, sn = np.cos(phi), np.sin(phi)
+    out = np.empty((2, 2))
+    for leg in range(2):
+        out[leg, 0], out[leg, 1] = q[0], q[1]
+        for j in range(5):
+            out[leg, 0] += Cfoot[leg, j] * cs[j]
+            out[leg, 1] += Cfoot[leg, j] * sn[j]
+    return out
+
+
+@_jit
+def com_velocity(q, v, tab):
+    """Whole-body COM velocity [m/s], shape (2,), without the rest of :func:`all_terms`."""
+    mass, C, D = tab[0], tab[2], tab[5]
+    phi = D @ q
+    phi[0] += 0.5 * math.pi
+    dphi = D @ v
+    out = np.zeros(2)
+    mt = 0.0
+    for b in range(mass.size):
+        vx, vy = v[0], v[1]
+        for j in range(5):
+            vx -= C[b, j] * math.sin(phi[j]) * dphi[j]
+            vy += C[b, j] * math.cos(phi[j]) * dphi[j]
+        out[0] += mass[b] * vx
+        out[1] += mass[b] * vy
+        mt += mass[b]
+    return out / mt
+
+
+@_jit
+def _cholesky(M):
+    """Lower Cholesky factor of a symmetric positive definite matrix."""
+    n = M.shape[0]
+    L = np.zeros((n, n))
+    for j in range(n):
+        s = M[j, j]
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        L[j, j] = math.sqrt(s)
+        for i in range(j + 1, n):
+            s = M[i, j]
+            for k in range(j):
+                s -= L[i, k] * L[j, k]
+            L[i, j] = s / L[j, j]
+    return L
+
+
+@_jit
+def _cho_solve(L, b):
+    n = L.shape[0]
+    y = np.empty(n)
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= L[i, k] * y[k]
+        y[i] = s / L[i, i]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= L[k, i] * x[k]
+        x[i] = s / L[i, i]
+    return x
+
+
+@_jit
 def feet_y(q, tab):
     """Heights of both feet [m]."""
     Cfoot, D = tab[4], tab[5]
@@ -241,14 +313,13 @@ def events(q, v, tau, mode, tab):
     Flight: ``[foot0_y, foot1_y, vcom_y]`` (touchdowns, apex). Stance on leg ``m``:
     ``[lambda_y, swing_foot_y, 1]`` (liftoff, swing strike, unused).
     """
-    fy = feet_y(q, tab)
+    f = feet(q, tab)
     out = np.empty(3)
     if mode < 0:
-        vc = all_terms(q, v, tab)[3]
-        out[0], out[1], out[2] = fy[0], fy[1], vc[1]
+        out[0], out[1], out[2] = f[0, 1], f[1, 1], com_velocity(q, v, tab)[1]
         return out
     _, lam, _ = accel(q, v, tau, mode, tab)
-    out[0], out[1], out[2] = lam[1], fy[1 - mode], 1.0
+    out[0], out[1], out[2] = lam[1], f[1 - mode, 1], 1.0
     return out
 
 

@@ -195,7 +195,7 @@ class CompiledPlant:
         return kernel.impact(q, v, leg, self.tab)[0]
 
     def feet(self, q) -> np.ndarray:
-        return kernel.all_terms(q, np.zeros(NQ), self.tab)[6]
+        return kernel.feet(q, self.tab)
 
 
 EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1", ""),

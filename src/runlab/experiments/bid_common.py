@@ -1,10 +1,8 @@
-"""Shared pieces of the BID experiments: summaries, periodicity, output files."""
+"""Shared pieces of the BID experiments: results, summaries, periodicity."""
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -56,15 +54,3 @@ def stride_periodicity(states: np.ndarray) -> dict:
         "velocity_m_per_s": float(np.linalg.norm(d[:, 3:], axis=1).max()),
         "strides": int(d.shape[0]),
     }
-
-
-def write(fig, summary: dict, out_dir: str | Path, stem: str, plot_path=None) -> dict:
-    """Save the figure (``plot_path`` or ``out_dir/stem.png``) and ``out_dir/stem.json``."""
-    from runlab.viz.style import save
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    fig_path = save(fig, plot_path if plot_path else out / f"{stem}.png")
-    json_path = out / f"{stem}.json"
-    json_path.write_text(json.dumps(summary, indent=2))
-    return {"figure": str(fig_path), "summary": str(json_path)}

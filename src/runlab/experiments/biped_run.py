@@ -21,6 +21,7 @@ from runlab.biped.model import TH, PlanarBiped
 from runlab.biped.params import BipedParams
 from runlab.biped.simulate import BipedResult, SimOptions, simulate
 from runlab.errors import InvalidParameter
+from runlab.experiments.outputs import write_outputs
 from runlab.slip.params import ApexState
 from runlab.slip.schedule import transient_fig5
 
@@ -211,11 +212,5 @@ def write_comparison(on: BipedRun, off: BipedRun, summary: dict, out_dir: str | 
                      stem: str = "biped_trunk_on_off") -> dict:  # fmt: skip
     """Write ``<stem>.png`` (apex pitch and pitch over time, on and off) and ``<stem>.json``."""
     from runlab.viz.biped_plots import plot_trunk_comparison
-    from runlab.viz.style import save
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    fig = save(plot_trunk_comparison(on, off), out / f"{stem}.png")
-    js = out / f"{stem}.json"
-    js.write_text(json.dumps(summary, indent=2))
-    return {"figure": str(fig), "summary": str(js)}
+    return write_outputs(plot_trunk_comparison(on, off), summary, out_dir, stem)

@@ -8,7 +8,6 @@ paper's claim for its controller is zero steady-state deviation everywhere (inte
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -19,6 +18,7 @@ import numpy as np
 from runlab.biped.params import BipedParams
 from runlab.errors import InvalidParameter
 from runlab.experiments.biped_run import BipedRunConfig, run
+from runlab.experiments.outputs import write_outputs
 
 
 @dataclass(frozen=True)
@@ -136,11 +136,4 @@ def plot(result: dict):
 
 def write(result: dict, out_dir: str | Path, stem: str = "biped_sweep") -> dict:
     """Write ``<stem>.png`` and ``<stem>.json``."""
-    from runlab.viz.style import save
-
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    fig = save(plot(result), out / f"{stem}.png")
-    js = out / f"{stem}.json"
-    js.write_text(json.dumps(result, indent=2))
-    return {"figure": str(fig), "summary": str(js)}
+    return write_outputs(plot(result), result, out_dir, stem)

@@ -7,12 +7,12 @@ extended SLIP of the biped (``SlipParams.robot()``) hops in place, accelerates t
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from runlab.experiments.outputs import write_outputs
 from runlab.slip.closed_loop import SlipRun, run_deadbeat
 from runlab.slip.params import ApexState, SlipParams
 from runlab.slip.schedule import transient_fig5
@@ -53,13 +53,6 @@ def run(
 def write(result: SlipRun, summary: dict, out_dir: str | Path, stem: str = "slip_demo") -> dict:
     """Write ``<stem>.png`` and ``<stem>.json`` to ``out_dir``; returns their paths."""
     from runlab.viz.slip_plots import plot_run
-    from runlab.viz.style import save
 
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    fig_path = save(
-        plot_run(result, "Extended SLIP, shifted-damping dead-beat control"), out / f"{stem}.png"
-    )
-    json_path = out / f"{stem}.json"
-    json_path.write_text(json.dumps(summary, indent=2))
-    return {"figure": str(fig_path), "summary": str(json_path)}
+    fig = plot_run(result, "Extended SLIP, shifted-damping dead-beat control")
+    return write_outputs(fig, summary, out_dir, stem)
