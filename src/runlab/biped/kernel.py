@@ -210,56 +210,6 @@ def com_velocity(q, v, tab):
 
 
 @_jit
-def _cholesky(M):
-    """Lower Cholesky factor of a symmetric positive definite matrix."""
-    n = M.shape[0]
-    L = np.zeros((n, n))
-    for j in range(n):
-        s = M[j, j]
-        for k in range(j):
-            s -= L[j, k] * L[j, k]
-        L[j, j] = math.sqrt(s)
-        for i in range(j + 1, n):
-            s = M[i, j]
-            for k in range(j):
-                s -= L[i, k] * L[j, k]
-            L[i, j] = s / L[j, j]
-    return L
-
-
-@_jit
-def _cho_solve(L, b):
-    n = L.shape[0]
-    y = np.empty(n)
-    for i in range(n):
-        s = b[i]
-        for k in range(i):
-            s -= L[i, k] * y[k]
-        y[i] = s / L[i, i]
-    x = np.empty(n)
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for k in range(i + 1, n):
-            s -= L[k, i] * x[k]
-        x[i] = s / L[i, i]
-    return x
-
-
-@_jit
-def feet_y(q, tab):
-    """Heights of both feet [m]."""
-    Cfoot, D = tab[4], tab[5]
-    phi = D @ q
-    out = np.empty(2)
-    for leg in range(2):
-        y = q[1]
-        for j in range(5):
-            y += Cfoot[leg, j] * math.sin(phi[j] + (0.5 * math.pi if j == 0 else 0.0))
-        out[leg] = y
-    return out
-
-
-@_jit
 def _constrained(L, J, qf, dJv):
     """``(qddot, lambda)`` of ``[M, -J^T; J, 0] [qdd; lam] = [M qf; -dJv]`` via the Schur
     complement ``J M^-1 J^T`` (Eq. 8), with ``L`` the Cholesky factor of ``M``."""
