@@ -171,6 +171,7 @@ def test_field_table_rows() -> None:
     first = rows[0]
     assert first == {
         "name": "free",
+        "kind": "float",
         "default": 0.0,
         "unit": "m",
         "range": "a finite number [m]",

@@ -1,17 +1,33 @@
 """Parameter schemas: frozen dataclasses whose fields carry a unit, a source and bounds.
 
-A field is declared with :func:`param`; the dataclass calls :func:`validate` in its
-``__post_init__``. A bad value fails at construction with
-:class:`~runlab.errors.InvalidParameter`, naming the field, the value and the allowed range.
+A field is declared with one of
+
+- :func:`param`: a bounded, finite float;
+- :func:`int_param`: a bounded integer;
+- :func:`bool_param`: ``True`` or ``False``;
+- :func:`choice_param`: one of a fixed set of strings;
+- :func:`tuple_param`: a tuple of bounded finite floats, of a fixed or a least length;
+
+and the dataclass calls :func:`validate` in its ``__post_init__``. A bad value fails at
+construction with :class:`~runlab.errors.InvalidParameter`, naming the field, the value and
+the allowed range. :func:`field_table` lists the fields (name, default, unit, range, source),
+which the CLI uses for its defaults and help.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from typing import Any
 
 from runlab.errors import InvalidParameter
+
+
+def _field(default: Any, meta: dict[str, Any]) -> Any:
+    if isinstance(default, list | dict | set):
+        raise TypeError("parameter defaults must be immutable")
+    return dataclasses.field(default=default, metadata=meta)
 
 
 def param(
@@ -42,78 +58,183 @@ def param(
     doc
         One-line description.
     """
-    meta = {
-        "unit": unit,
-        "lo": lo,
-        "hi": hi,
-        "lo_open": lo_open,
-        "hi_open": hi_open,
-        "source": source,
-        "doc": doc,
-    }
-    return dataclasses.field(default=default, metadata=meta)
+    meta = {"kind": "float", "unit": unit, "lo": lo, "hi": hi, "lo_open": lo_open,
+            "hi_open": hi_open, "source": source, "doc": doc}  # fmt: skip
+    return _field(default, meta)
 
 
-def describe_range(meta: dict[str, Any]) -> str:
-    """Human-readable allowed range of a field, e.g. ``"a finite number > 0 [kg]"``."""
+def int_param(default: int, *, lo: int | None = None, hi: int | None = None, unit: str = "1",
+              source: str = "", doc: str = "") -> Any:  # fmt: skip
+    """Declare an integer field in ``[lo, hi]``; integral floats (``10.0``) are accepted."""
+    meta = {"kind": "int", "unit": unit, "lo": -math.inf if lo is None else lo,
+            "hi": math.inf if hi is None else hi, "lo_open": False, "hi_open": False,
+            "source": source, "doc": doc}  # fmt: skip
+    return _field(default, meta)
+
+
+def bool_param(default: bool, *, source: str = "", doc: str = "") -> Any:
+    """Declare a ``True``/``False`` field (numbers and strings are refused)."""
+    return _field(default, {"kind": "bool", "unit": "", "source": source, "doc": doc})
+
+
+def choice_param(default: str, choices: Sequence[str], *, source: str = "",
+                 doc: str = "") -> Any:  # fmt: skip
+    """Declare a field that holds one of ``choices`` (strings)."""
+    meta = {"kind": "choice", "unit": "", "choices": tuple(choices), "source": source,
+            "doc": doc}  # fmt: skip
+    return _field(default, meta)
+
+
+def tuple_param(
+    default: tuple[float, ...],
+    *,
+    unit: str,
+    length: int | None = None,
+    min_length: int = 1,
+    lo: float = -math.inf,
+    hi: float = math.inf,
+    lo_open: bool = False,
+    hi_open: bool = False,
+    source: str = "",
+    doc: str = "",
+) -> Any:
+    """Declare a tuple of bounded finite floats: exactly ``length`` of them, or at least
+    ``min_length`` when ``length`` is None. Lists are accepted and stored as tuples."""
+    meta = {"kind": "tuple", "unit": unit, "length": length, "min_length": min_length,
+            "lo": lo, "hi": hi, "lo_open": lo_open, "hi_open": hi_open, "source": source,
+            "doc": doc}  # fmt: skip
+    return _field(tuple(default), meta)
+
+
+def _bounds_text(meta: dict[str, Any]) -> str:
     lo, hi = meta["lo"], meta["hi"]
     parts = []
     if lo > -math.inf:
         parts.append(("> " if meta["lo_open"] else ">= ") + f"{lo:g}")
     if hi < math.inf:
         parts.append(("< " if meta["hi_open"] else "<= ") + f"{hi:g}")
-    rng = " and ".join(parts)
-    text = "a finite number" + (f" {rng}" if rng else "")
-    return text + f" [{meta['unit']}]"
+    return " and ".join(parts)
 
 
-def check_value(name: str, value: Any, meta: dict[str, Any]) -> float:
-    """Check one value against a field's metadata and return it as a float.
+def describe_range(meta: dict[str, Any]) -> str:
+    """Human-readable allowed range of a field, e.g. ``"a finite number > 0 [kg]"``."""
+    kind = meta.get("kind", "float")
+    if kind == "bool":
+        return "True or False"
+    if kind == "choice":
+        return "one of " + ", ".join(repr(c) for c in meta["choices"])
+    rng = _bounds_text(meta)
+    if kind == "int":
+        return "an integer" + (f" {rng}" if rng else "")
+    if kind == "tuple":
+        n = meta["length"]
+        count = f"{n}" if n is not None else f"at least {meta['min_length']}"
+        each = f", each {rng}" if rng else ""
+        return f"a tuple of {count} finite numbers{each} [{meta['unit']}]"
+    return "a finite number" + (f" {rng}" if rng else "") + f" [{meta['unit']}]"
 
-    Numbers (including numpy scalars) are accepted; strings, booleans and non-finite values
-    are not, even when ``float()`` would convert them.
-    """
-    if isinstance(value, str | bytes | bool):
-        raise InvalidParameter(name, value, describe_range(meta))
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise InvalidParameter(name, value, describe_range(meta)) from None
-    if not math.isfinite(v):
-        raise InvalidParameter(name, value, describe_range(meta))
+
+def _in_bounds(v: float, meta: dict[str, Any]) -> bool:
     lo, hi = meta["lo"], meta["hi"]
     bad_lo = v <= lo if meta["lo_open"] else v < lo
     bad_hi = v >= hi if meta["hi_open"] else v > hi
-    if bad_lo or bad_hi:
-        raise InvalidParameter(name, value, describe_range(meta))
+    return not (bad_lo or bad_hi)
+
+
+def _number(value: Any) -> float | None:
+    """``value`` as a finite float, or None for strings, booleans, non-numbers, non-finite."""
+    if isinstance(value, str | bytes | bool):
+        return None
+    try:
+        v = float(value)
+    except (TypeError, ValueError, OverflowError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def check_value(name: str, value: Any, meta: dict[str, Any]) -> Any:
+    """Check one value against a field's metadata and return it in its canonical type.
+
+    Floats: numbers (numpy scalars too) are accepted and returned as ``float``; strings,
+    booleans and non-finite values are not, even when ``float()`` would convert them.
+    Integers are returned as ``int``, tuples as a ``tuple`` of ``float``.
+    """
+    kind = meta.get("kind", "float")
+
+    def bad() -> InvalidParameter:
+        return InvalidParameter(name, value, describe_range(meta))
+
+    if kind == "bool":
+        if isinstance(value, bool):
+            return value
+        if type(value).__name__ == "bool_":  # numpy.bool_
+            return bool(value)
+        raise bad()
+    if kind == "choice":
+        if isinstance(value, str) and value in meta["choices"]:
+            return value
+        raise bad()
+    if kind == "tuple":
+        if isinstance(value, str | bytes) or not hasattr(value, "__len__"):
+            raise bad()
+        items = list(value)
+        n = meta["length"]
+        if (n is not None and len(items) != n) or len(items) < meta["min_length"]:
+            raise bad()
+        out = []
+        for x in items:
+            v = _number(x)
+            if v is None or not _in_bounds(v, meta):
+                raise bad()
+            out.append(v)
+        return tuple(out)
+    v = _number(value)
+    if v is None or not _in_bounds(v, meta):
+        raise bad()
+    if kind == "int":
+        if v != int(v):
+            raise bad()
+        return int(v)
     return v
 
 
 def validate(obj: Any) -> None:
-    """Validate every :func:`param` field of a frozen dataclass instance in place."""
+    """Validate every schema field of a frozen dataclass instance, in place."""
     cls = type(obj).__name__
     for f in dataclasses.fields(obj):
-        if "unit" not in f.metadata:
+        if "kind" not in f.metadata:
             continue
         v = check_value(f"{cls}.{f.name}", getattr(obj, f.name), f.metadata)
         object.__setattr__(obj, f.name, v)
 
 
 def field_table(cls: type) -> list[dict[str, Any]]:
-    """Rows (name, default, unit, range, source, doc) describing a parameter dataclass."""
+    """Rows (name, kind, default, unit, range, source, doc) describing a parameter dataclass."""
     rows = []
     for f in dataclasses.fields(cls):
-        if "unit" not in f.metadata:
+        if "kind" not in f.metadata:
             continue
         m = f.metadata
-        rows.append(
-            {
-                "name": f.name,
-                "default": f.default,
-                "unit": m["unit"],
-                "range": describe_range(m),
-                "source": m["source"],
-                "doc": m["doc"],
-            }
-        )
+        rows.append({"name": f.name, "kind": m["kind"], "default": f.default,
+                     "unit": m["unit"], "range": describe_range(m), "source": m["source"],
+                     "doc": m["doc"]})  # fmt: skip
     return rows
+
+
+def field_meta(cls: type, name: str) -> dict[str, Any]:
+    """The schema metadata of field ``name`` of ``cls``."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            return dict(f.metadata)
+    raise KeyError(name)
+
+
+def default(cls: type, name: str) -> Any:
+    """The default of field ``name`` of a parameter dataclass (for CLI defaults)."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            if f.default is not dataclasses.MISSING:
+                return f.default
+            if f.default_factory is not dataclasses.MISSING:
+                return f.default_factory()
+    raise KeyError(name)

@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 
 import pytest
+from runlab.cli_bid import add_bid_commands
+from runlab.experiments.bid_scenarios import SCENARIOS, run_scenario
 
 from runlab.cli import _Parser
-from runlab.cli_bid import add_bid_commands
 from runlab.experiments import bid_max_down_force
-from runlab.experiments.bid_scenarios import SCENARIOS, run_scenario
 from runlab.viz.style import save
 
 KEYS = {"fell", "failure_reason", "sim_time_s", "wall_time_s", "control_steps"}

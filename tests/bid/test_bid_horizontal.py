@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import rows
 from scipy.optimize import minimize_scalar
 
+from conftest import rows
 from runlab.bid import BIDParams, plan_horizontal, plan_vertical
 from runlab.bid.horizontal import cmp_at, cmp_limit, horizontal_boundary_matrix
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import rows
 from scipy.optimize import brentq
 
+from conftest import rows
 from runlab.bid import BIDParams, plan_vertical
 from runlab.bid.flight import predict_touchdown, time_to_touchdown, touchdown_height
 from runlab.bid.vertical import vertical_boundary_matrix

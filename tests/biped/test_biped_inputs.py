@@ -9,8 +9,7 @@ import pytest
 
 from runlab.biped import BipedParams, standing_configuration
 from runlab.errors import InvalidParameter
-
-from .helpers import robot
+from support.biped_helpers import robot
 
 Q = np.array([0.0, 1.0, 0.1, -1.2, -2.0, -1.0, -2.2])
 V = np.linspace(-1.0, 1.0, 7)

@@ -17,9 +17,16 @@ import pytest
 from hypothesis import given, settings
 
 from runlab.biped import BipedParams, PlanarBiped, standing_configuration
-
-from . import biped_reference as ref
-from .helpers import PARAM_IDS, PARAMS, check_terms, close, configurations, robot, velocities
+from support import biped_reference as ref
+from support.biped_helpers import (
+    PARAM_IDS,
+    PARAMS,
+    check_terms,
+    close,
+    configurations,
+    robot,
+    velocities,
+)
 
 SETTINGS = settings(derandomize=True, max_examples=30, deadline=None)
 FD_H = 1e-6
@@ -245,21 +252,15 @@ def test_centroidal_angular_momentum_matches_sum_over_bodies(name, q, v):
 @SETTINGS
 @given(q=configurations(), v=velocities())
 def test_terms_bundle_matches_reference(name, q, v):
-    """The simulator's one-pass bundles (``terms``, ``dynamics_terms``) agree with the API."""
+    """The one-pass bundle (``terms``) agrees with the reference model and with the API."""
     r, p = robot(name), PARAMS[name]
     t = r.terms(q, v)
-    scale = 1.0 + float(v @ v)
     check_terms(t, p, q, v)
-    M, h, J, dJv = r.dynamics_terms(q, v, None)
-    assert J is None and dJv is None
-    close(M, t["M"], rtol=1e-12)
-    close(h, t["h"], rtol=1e-12)
+    close(t.M, r.mass_matrix(q), rtol=1e-12)
+    close(t.h, r.bias_forces(q, v), rtol=1e-12)
+    close(t.feet, r.feet(q), rtol=1e-12, atol_scale=1.0)
     for leg in (0, 1):
-        M, h, J, dJv = r.dynamics_terms(q, v, leg)
-        close(M, t["M"], rtol=1e-12)
-        close(h, t["h"], rtol=1e-12)
-        close(J, t["Jfeet"][leg], rtol=1e-12, atol_scale=1.0)
-        close(dJv, t["dJfeet_v"][leg], rtol=1e-12, atol_scale=scale)
+        close(t.Jfeet[leg], r.foot_jacobian(q, leg), rtol=1e-12, atol_scale=1.0)
 
 
 def test_methods_do_not_alias_internal_buffers():

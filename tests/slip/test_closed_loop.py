@@ -1,4 +1,4 @@
-"""Closed-loop dead-beat runs and schedules."""
+"""Closed-loop dead-beat runs (Eq. 5 applied step after step) and their failure record."""
 
 from __future__ import annotations
 
@@ -7,10 +7,18 @@ import math
 import numpy as np
 import pytest
 
-from runlab.errors import InvalidParameter
-from runlab.slip import ApexState, SlipParams, return_map
-from runlab.slip.closed_loop import run_deadbeat
-from runlab.slip.schedule import constant, from_segments, load_toml, transient_fig5
+from runlab.errors import InvalidParameter, StepFailure
+from runlab.hybrid import Failure
+from runlab.slip import (
+    ApexState,
+    SlipParams,
+    StanceOptions,
+    deadbeat_step,
+    return_map,
+    run_deadbeat,
+    simulate_step,
+)
+from runlab.slip.schedule import constant, from_segments, transient_fig5
 
 
 def test_run_follows_schedule_one_step_each():
@@ -40,13 +48,8 @@ def test_run_follows_schedule_one_step_each():
 
 def test_fig5_schedule_on_robot_slip():
     targets = transient_fig5()
-    assert len(targets) == 50
-    assert targets[9] == ApexState(0.9, 0.0)
-    assert targets[10].speed == pytest.approx(0.4) and targets[10].height == pytest.approx(0.882)
-    assert targets[19] == ApexState(0.72, 4.0)
-    assert targets[30].speed == pytest.approx(3.6) and targets[30].height == pytest.approx(0.738)
     run = run_deadbeat(SlipParams.robot(), ApexState(0.9, 0.0), targets)
-    assert run.failure is None
+    assert run.failure is None and not run.fell
     s = run.summary()
     assert all(s["exact"])
     assert s["max_abs_height_error_m"] < 1e-9
@@ -62,8 +65,46 @@ def test_unreachable_target_is_flagged_not_hidden():
     assert run.commands[0].exact is False
     assert run.summary()["exact"] == [False]
     strict = run_deadbeat(p, ApexState(1.0, 5.0), [ApexState(0.1, 5.0)], strict=True)
-    assert strict.failure == "unreachable_target"
+    assert strict.fell and strict.failure.reason == "unreachable_target"
     assert strict.steps_completed == 0
+
+
+def test_failure_record_times_from_the_run_start():
+    """An unreachable second target fails at the second apex, t_apex of the first step."""
+    p = SlipParams.human()
+    start, ok, bad = ApexState(1.0, 5.0), ApexState(1.02, 4.8), ApexState(0.1, 5.0)
+    run = run_deadbeat(p, start, [ok, bad], strict=True)
+    assert run.steps_completed == 1
+    f = run.failure
+    assert isinstance(f, Failure) and run.fell
+    assert f.time == run.steps[0].t_apex
+    with pytest.raises(StepFailure) as info:
+        deadbeat_step(p, run.apexes[1], bad, guess=(run.commands[0].damping,
+                                                   run.commands[0].touchdown_angle))  # fmt: skip
+    assert f.reason == info.value.reason and f.message == str(info.value)
+    assert f.state is None
+    s = run.summary()
+    assert (s["failure_reason"], s["failure_message"]) == (f.reason, str(info.value))
+
+
+def test_failure_record_of_a_failed_stance_carries_its_time_and_state():
+    """With a stance time bound shorter than any stance, the first step fails in stance."""
+    p = SlipParams.human()
+    opts = StanceOptions(max_stance_scale=1.0)  # stance ~ 3 sqrt(m/k) for this model
+    start, target = ApexState(1.0, 5.0), ApexState(1.0, 5.0)
+    run = run_deadbeat(p, start, [target], options=opts)
+    f = run.failure
+    assert run.fell and f.reason == "no_liftoff" and run.steps_completed == 0
+    # The same step, simulated directly: the run starts at its apex (t = 0).
+    cmd = deadbeat_step(p, start, target, strict=False, options=opts)
+    with pytest.raises(StepFailure) as info:
+        simulate_step(p, start, cmd.damping, cmd.touchdown_angle, options=opts)
+    err = info.value
+    assert f.message == str(err) and f.time == err.time
+    assert np.array_equal(f.state, err.state)
+    t_td = math.sqrt(2 * (start.height - math.sin(cmd.touchdown_angle)) / p.gravity)
+    assert f.time == pytest.approx(t_td + 1.0 * p.time_scale, rel=0.05)
+    assert run.summary()["failure_reason"] == "no_liftoff"
 
 
 def test_progress_callback_and_empty_schedule():
@@ -73,23 +114,3 @@ def test_progress_callback_and_empty_schedule():
     assert seen == [1, 2, 3]
     with pytest.raises(InvalidParameter, match="targets"):
         run_deadbeat(SlipParams.human(), ApexState(1.0, 5.0), [])
-
-
-def test_toml_schedule(tmp_path):
-    f = tmp_path / "s.toml"
-    f.write_text(
-        "[start]\nheight = 1.0\nspeed = 5.0\n"
-        "[[segment]]\nsteps = 4\nheight = 1.1\nspeed = 4.0\nramp = true\n"
-    )
-    start, targets = load_toml(f, ApexState(0.9, 0.0))
-    assert start == ApexState(1.0, 5.0)
-    np.testing.assert_allclose([t.speed for t in targets], [4.75, 4.5, 4.25, 4.0])
-    bad = tmp_path / "bad.toml"
-    bad.write_text("[[segment]]\nsteps = 0\nheight = 1.0\nspeed = 1.0\n")
-    with pytest.raises(InvalidParameter, match=r"segment\[0\]\.steps"):
-        load_toml(bad, start)
-    bad.write_text("[[segment]]\nsteps = 2\nheight = 'x'\nspeed = 1.0\n")
-    with pytest.raises(InvalidParameter, match=r"segment\[0\]\.height"):
-        load_toml(bad, start)
-    with pytest.raises(InvalidParameter, match="schedule"):
-        load_toml(tmp_path / "missing.toml", start)

@@ -4,8 +4,14 @@ Englsberger, Kozlowski & Ott, *Biologically Inspired Dead-beat controller for bi
 in 3D*. Stance CoM motion is a quartic in z and quintics in x, y (Eq. 2); the planner solves
 the dead-beat boundary conditions (Eqs. 8-20), focuses the leg forces on a point foot
 (Eqs. 21-27), previews two stances and re-plans at every flight tick.
+
+- :mod:`runlab.bid.controller`: :class:`BIDController`, the state machine (Sec. III-A) for
+  any simulator;
+- :mod:`runlab.bid.plant`: the point mass with point-foot legs (Eq. 29) and disturbances;
+- :mod:`runlab.bid.simulate`: :func:`simulate`, the closed loop of the two.
 """
 
+from runlab.bid.controller import BIDCommand, BIDController
 from runlab.bid.horizontal import plan_horizontal
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import Preview, plan_preview
@@ -13,6 +19,8 @@ from runlab.bid.simulate import BIDRun, simulate
 from runlab.bid.vertical import InfeasiblePlan, plan_vertical
 
 __all__ = [
+    "BIDCommand",
+    "BIDController",
     "BIDParams",
     "BIDRun",
     "InfeasiblePlan",

@@ -1,4 +1,4 @@
-"""Ballistic flight prediction: time to apex, touchdown height and time to touchdown.
+"""Ballistic flight prediction: touchdown height, time to touchdown and touchdown velocity.
 
 Englsberger et al., Sec. III-B, Eqs. (3)-(7). During flight the CoM follows
 ``x(t) = x0 + xdot0 t + g t^2 / 2`` with ``g = [0, 0, -g]`` (Eqs. 3, 4).
@@ -8,16 +8,7 @@ from __future__ import annotations
 
 import math
 
-from runlab.bid._jit import jit
-
-
-@jit
-def time_to_apex(zdot: float, g: float) -> float:
-    """Time to the apex of the flight parabola ``dt_apex = zdot / g`` [s], Eq. (5).
-
-    Negative when the CoM is already descending (the apex lies in the past).
-    """
-    return zdot / g
+from runlab._jit import jit
 
 
 @jit
@@ -37,6 +28,7 @@ def touchdown_height(
 def time_to_touchdown(z: float, zdot: float, z_td: float, g: float) -> float:
     """Remaining time until the CoM descends to ``z_td`` [s], Eq. (6).
 
+    With the time to the apex ``dt_apex = zdot / g`` of Eq. (5) (negative once past it),
     ``dt_TD = dt_apex + sqrt(dt_apex^2 + 2 (z - z_TD) / g)``. The radicand is clipped at
     zero (it is non-negative whenever ``z_td`` comes from Eq. 7) and the result at zero
     (a touchdown height that was passed already means touchdown now).

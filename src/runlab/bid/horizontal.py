@@ -26,8 +26,9 @@ import math
 
 import numpy as np
 
-from runlab.bid._jit import jit
+from runlab._jit import jit
 from runlab.bid.params import BIDParams
+from runlab.bid.poly import poly, poly_plus
 from runlab.bid.vertical import InfeasiblePlan, _finite
 from runlab.errors import InvalidParameter
 
@@ -51,11 +52,8 @@ def horizontal_boundary_matrix(T_s: float, T_f: float) -> np.ndarray:
 @jit
 def cmp_at(t: float, pchi: np.ndarray, pz: np.ndarray, z_floor: float, g: float) -> float:
     """CMP coordinate ``chi_int(t)`` of a plan at an interior stance time, Eq. (21)."""
-    chi = pchi[0] + t * (pchi[1] + t * (pchi[2] + t * (pchi[3] + t * (pchi[4] + t * pchi[5]))))
-    acc = 2.0 * pchi[2] + t * (6.0 * pchi[3] + t * (12.0 * pchi[4] + t * 20.0 * pchi[5]))
-    z = pz[0] + t * (pz[1] + t * (pz[2] + t * (pz[3] + t * pz[4])))
-    fz = 2.0 * pz[2] + g + t * (6.0 * pz[3] + t * 12.0 * pz[4])
-    return chi - (z - z_floor) * acc / fz
+    fz = poly_plus(pz, t, 2, g)  # leg force per unit mass, zddot + g
+    return poly(pchi, t, 0) - (poly(pz, t, 0) - z_floor) * poly(pchi, t, 2) / fz
 
 
 @jit
@@ -68,10 +66,8 @@ def cmp_limit(t: float, T_s: float, pchi: np.ndarray, pz: np.ndarray, z_floor: f
     coefficients of ``chi`` and ``q`` those of ``z``. This is the limit of Eq. (21) at
     touchdown and take-off.
     """
-    chi = pchi[0] + t * (pchi[1] + t * (pchi[2] + t * (pchi[3] + t * (pchi[4] + t * pchi[5]))))
-    z = pz[0] + t * (pz[1] + t * (pz[2] + t * (pz[3] + t * pz[4])))
     ratio = (12.0 * pchi[4] + 20.0 * pchi[5] * (t + T_s)) / (12.0 * pz[4])
-    return chi - (z - z_floor) * ratio
+    return poly(pchi, t, 0) - (poly(pz, t, 0) - z_floor) * ratio
 
 
 @jit
@@ -122,11 +118,10 @@ def horizontal_coefficients(
     sbb = 0.0
     for i in range(n):
         t = (i + 0.5) * T / n
-        z = pz[0] + t * (pz[1] + t * (pz[2] + t * (pz[3] + t * pz[4])))
-        fz = 2.0 * pz[2] + g + t * (6.0 * pz[3] + t * 12.0 * pz[4])
+        fz = poly_plus(pz, t, 2, g)
         if not fz > 0.0:
             return 2, math.nan, math.nan
-        h = (z - z_floor) / fz
+        h = (poly(pz, t, 0) - z_floor) / fz
         t2 = t * t
         t3 = t2 * t
         a = chi_td + chidot_td * t + q3 * t3 + q4 * t3 * t - h * (6.0 * q3 * t + 12.0 * q4 * t2)
@@ -155,11 +150,7 @@ def horizontal_coefficients(
 @jit
 def chi_takeoff(T_s: float, pchi: np.ndarray) -> tuple[float, float]:
     """Horizontal take-off position and velocity of a quintic plan."""
-    T = T_s
-    c = pchi
-    x = c[0] + T * (c[1] + T * (c[2] + T * (c[3] + T * (c[4] + T * c[5]))))
-    v = c[1] + T * (2 * c[2] + T * (3 * c[3] + T * (4 * c[4] + T * 5 * c[5])))
-    return x, v
+    return poly(pchi, T_s, 0), poly(pchi, T_s, 1)
 
 
 def plan_horizontal(
@@ -220,15 +211,3 @@ def plan_horizontal(
         )
     return out
 
-
-def cmp_deviation(
-    p: BIDParams, pchi, pz, z_floor: float | None = None, n: int | None = None
-) -> tuple[float, float]:
-    """Mean CMP (Eq. 22) and RMS deviation from it (root of Eq. 25) over ``n`` midpoints."""
-    zf = p.z_floor if z_floor is None else float(z_floor)
-    n = p.n_cmp if n is None else int(n)
-    pchi = np.asarray(pchi, dtype=float)
-    pz = np.asarray(pz, dtype=float)
-    t = (np.arange(n) + 0.5) * p.T_s / n
-    c = np.array([cmp_at(ti, pchi, pz, zf, p.g) for ti in t])
-    return float(c.mean()), float(np.sqrt(np.mean((c - c.mean()) ** 2)))

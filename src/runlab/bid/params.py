@@ -70,11 +70,6 @@ class BIDParams:
             )
 
     @property
-    def z_apex_des(self) -> float:
-        """Desired absolute apex height ``z_floor + dz_apex`` [m] (Eq. 15)."""
-        return self.z_floor + self.dz_apex
-
-    @property
     def weight(self) -> float:
         """Weight ``m g`` [N]."""
         return self.m * self.g

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from runlab.bid._jit import jit
+from runlab._jit import jit
 from runlab.bid.flight import predict_touchdown
 from runlab.bid.horizontal import chi_takeoff, horizontal_coefficients
 from runlab.bid.params import BIDParams
@@ -62,6 +62,14 @@ STATUS_REASONS = {
     UNDEFINED_CMP: "undefined_cmp",
     TOUCHDOWN_BELOW_FLOOR: "touchdown_below_floor",
 }
+#: Human-readable explanation of each status code.
+STATUS_MESSAGES = {
+    INFEASIBLE_VERTICAL: "no vertical stance plan reaches the apex height with a positive "
+    "take-off velocity (Eq. 17)",
+    UNDEFINED_CMP: "the planned vertical leg force is not positive inside the stance, so the "
+    "CMP (Eq. 21) is undefined",
+    TOUCHDOWN_BELOW_FLOOR: "the touchdown height (Eq. 7) is at or below the floor",
+}
 
 
 @jit
@@ -73,6 +81,27 @@ def sway_target(px, py, vx, vy, phi, yaw, dt, side, sway):
     """
     h = phi + yaw * dt
     return (px + vx * dt - side * sway * math.sin(h), py + vy * dt + side * sway * math.cos(h))
+
+
+@jit
+def _failed(pv, status):
+    """Mark the preview ``pv`` failed with ``status``; return the status."""
+    pv[PV_STATUS] = status
+    return status
+
+
+@jit
+def _stance_then_flight(T_s, g, z_td, vz_td, z_apex, z_floor, dz_TD, d_min, pz):
+    """Vertical plan of one stance (Eqs. 8-17) into ``pz``, then the flight after it (5-7).
+
+    Returns ``(ok, z_TD, T_f, zdot_TD)``: whether the plan exists, and the next touchdown
+    height [m], the flight time [s] and the vertical velocity at the next touchdown [m/s].
+    """
+    if vertical_coefficients(T_s, g, z_td, vz_td, z_apex, pz):
+        return False, 0.0, 0.0, 0.0
+    zto, vzto = takeoff_state(T_s, pz)
+    z_next, tf, vz_next = predict_touchdown(zto, vzto, z_floor, dz_TD, d_min, g)
+    return True, z_next, tf, vz_next
 
 
 @jit
@@ -93,8 +122,7 @@ def preview_kernel(
     else:
         z1, dt1, vz1 = predict_touchdown(z, vz, z_floor, dz_TD, d_min, g)
         if not z1 > z_floor:
-            pv[PV_STATUS] = TOUCHDOWN_BELOW_FLOOR
-            return TOUCHDOWN_BELOW_FLOOR
+            return _failed(pv, TOUCHDOWN_BELOW_FLOOR)
     pv[PV_DT_TD1] = dt1
     x1 = x + vx * dt1
     y1 = y + vy * dt1
@@ -104,20 +132,16 @@ def preview_kernel(
     pv[PV_V_TD1] = vx
     pv[PV_V_TD1 + 1] = vy
     pv[PV_V_TD1 + 2] = vz1
-    # Stance 1, vertical, and the flight to TD2.
+    # Stance 1, vertical, and the flight to TD2; then stance 2 and the flight to TD3.
     pz1 = pv[PV_PZ1 : PV_PZ1 + 5]
-    if vertical_coefficients(T_s, g, z1, vz1, z_apex, pz1):
-        pv[PV_STATUS] = INFEASIBLE_VERTICAL
-        return INFEASIBLE_VERTICAL
-    zto, vzto = takeoff_state(T_s, pz1)
-    z2, tf1, vz2 = predict_touchdown(zto, vzto, z_floor, dz_TD, d_min, g)
-    pv[PV_TF1] = tf1
     pz2 = pv[PV_PZ2 : PV_PZ2 + 5]
-    if vertical_coefficients(T_s, g, z2, vz2, z_apex, pz2):
-        pv[PV_STATUS] = INFEASIBLE_VERTICAL
-        return INFEASIBLE_VERTICAL
-    zto2, vzto2 = takeoff_state(T_s, pz2)
-    _, tf2, _ = predict_touchdown(zto2, vzto2, z_floor, dz_TD, d_min, g)
+    ok, z2, tf1, vz2 = _stance_then_flight(T_s, g, z1, vz1, z_apex, z_floor, dz_TD, d_min, pz1)
+    if not ok:
+        return _failed(pv, INFEASIBLE_VERTICAL)
+    pv[PV_TF1] = tf1
+    ok, _, tf2, _ = _stance_then_flight(T_s, g, z2, vz2, z_apex, z_floor, dz_TD, d_min, pz2)
+    if not ok:
+        return _failed(pv, INFEASIBLE_VERTICAL)
     pv[PV_TF2] = tf2
     # Joystick targets at TD2 and TD3 (Sec. III-G).
     d2 = dt1 + T_s + tf1
@@ -137,16 +161,14 @@ def preview_kernel(
     py2 = pv[PV_PY2 : PV_PY2 + 6]
     s, fx1, rx = horizontal_coefficients(T_s, tf1, x1, vx, tx2, pz1, z_floor, g, n, px1)
     if s:
-        pv[PV_STATUS] = s
-        return s
+        return _failed(pv, s)
     s, fy1, ry = horizontal_coefficients(T_s, tf1, y1, vy, ty2, pz1, z_floor, g, n, py1)
     _, vxto = chi_takeoff(T_s, px1)
     _, vyto = chi_takeoff(T_s, py1)
     s2, fx2, _ = horizontal_coefficients(T_s, tf2, tx2, vxto, tx3, pz2, z_floor, g, n, px2)
     s2, fy2, _ = horizontal_coefficients(T_s, tf2, ty2, vyto, ty3, pz2, z_floor, g, n, py2)
     if s2:
-        pv[PV_STATUS] = s2
-        return s2
+        return _failed(pv, s2)
     pv[PV_FOOT1] = fx1
     pv[PV_FOOT1 + 1] = fy1
     pv[PV_FOOT2] = fx2
@@ -256,5 +278,7 @@ def plan_preview(
         p.dz_TD, p.d_apex_TD_min, p.dx_com_TD, p.n_cmp, pv,
     )  # fmt: skip
     if status:
-        raise InfeasiblePlan(STATUS_REASONS[status], f"no preview plan from pos={pos}, vel={vel}")
+        raise InfeasiblePlan(STATUS_REASONS[status],
+                             f"{STATUS_MESSAGES[status]}: no preview plan from pos={pos}, "
+                             f"vel={vel}")  # fmt: skip
     return Preview.from_array(pv)

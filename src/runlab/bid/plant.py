@@ -1,14 +1,20 @@
 """Point-mass biped with two massless point feet, in 3D (Englsberger et al., Sec. IV).
 
-In stance the CoM feels gravity, the external force and the leg force. With
-``projection`` on, the leg is a point-foot leg: the desired leg force of Eq. (28)
-(``F_leg,des = m (acc_plan + [0, 0, g])``) is projected on the CoM-foot line, Eq. (29),
-``F = u u^T F_leg,des`` with ``u`` the unit vector from the CoM to the foot, and a leg can
-only push (a projected force that would pull is set to zero). With ``projection`` off the
-desired force is applied as it is (a foot that can take any CMP offset, Fig. 12). Leg length
-is not limited. In flight the CoM is ballistic (Eqs. 3-4) under gravity and the external force.
+The plant knows nothing of the controller: it takes a commanded leg force [N] and a stance
+foot, and integrates the CoM under gravity, the external force and the leg force.
 
-The stance plan is an array of 17 coefficients: ``pz`` (5), ``px`` (6), ``py`` (6).
+- Stance (:func:`stance_rk4`): the commanded force (the controller's ``F_leg,des``, Eq. 28)
+  passes the point-foot leg, :func:`applied_leg_force`: with ``projection`` on, it is
+  projected on the CoM-foot line, Eq. (29), ``F = u u^T F_leg,des`` with ``u`` the unit vector
+  from the CoM to the foot, and the leg can only push (a projected force that would pull is
+  set to zero); with ``projection`` off it is applied as it is (a foot that can take any CMP
+  offset, Fig. 12). Leg length is not limited.
+- Flight (:func:`flight_advance`): ballistic, Eqs. (3)-(4), under gravity and the external
+  force; :func:`touchdown_within` locates the crossing of a touchdown height (the guard of
+  the controller's state machine, Sec. III-A) inside a step.
+- :func:`state_status`: the failures of the plant (CoM at the floor, a non-finite state).
+- External forces (:class:`ConstantForce`, :class:`WindowForce`, :func:`sample_force`): the
+  disturbances, held constant over each control tick.
 """
 
 from __future__ import annotations
@@ -19,26 +25,33 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from runlab.bid._jit import jit
+from runlab._jit import jit
 from runlab.errors import InvalidParameter
 
 ForceProfile = Callable[[float], Sequence[float]]
 
+#: Status codes of :func:`state_status` (they follow the planner's codes 1-3).
+COM_BELOW_FLOOR = 4
+NON_FINITE_STATE = 5
+STATUS_REASONS = {COM_BELOW_FLOOR: "com_below_floor", NON_FINITE_STATE: "non_finite_state"}
+STATUS_MESSAGES = {
+    COM_BELOW_FLOOR: "the CoM reached the floor",
+    NON_FINITE_STATE: "the CoM state is no longer finite",
+}
+
 
 @jit
-def desired_leg_force(ts, plan, m, g):
-    """Desired leg force ``F_leg,des(t_s)`` [N] from Eq. (28) and Eq. (1)."""
-    t = ts
-    ax = 2.0 * plan[7] + t * (6.0 * plan[8] + t * (12.0 * plan[9] + t * 20.0 * plan[10]))
-    ay = 2.0 * plan[13] + t * (6.0 * plan[14] + t * (12.0 * plan[15] + t * 20.0 * plan[16]))
-    az = 2.0 * plan[2] + t * (6.0 * plan[3] + t * 12.0 * plan[4])
-    return m * ax, m * ay, m * (az + g)
+def applied_leg_force(
+    fx: float, fy: float, fz: float, x: float, y: float, z: float, foot: np.ndarray,
+    projection: bool,
+) -> tuple[float, float, float]:  # fmt: skip
+    """Leg force that the plant applies [N] for the commanded leg force ``(fx, fy, fz)`` [N].
 
-
-@jit
-def applied_leg_force(ts, x, y, z, foot, plan, m, g, projection):
-    """Leg force the plant applies [N]: Eq. (29) with push-only clamp, or the desired force."""
-    fx, fy, fz = desired_leg_force(ts, plan, m, g)
+    With ``projection``, the point-foot constraint of Eq. (29): ``F = u u^T F_leg,des`` with
+    ``u`` the unit vector from the CoM ``(x, y, z)`` [m] to the ``foot`` (3,) [m], and a leg
+    that can only push (a projected force that would pull the CoM toward the foot is zero).
+    Without it, the command itself (a foot that takes any CMP offset, Fig. 12).
+    """
     if not projection:
         return fx, fy, fz
     ux = foot[0] - x
@@ -57,8 +70,9 @@ def applied_leg_force(ts, x, y, z, foot, plan, m, g, projection):
 
 
 @jit
-def _deriv(ts, s, foot, plan, fext, m, g, projection, out):
-    fx, fy, fz = applied_leg_force(ts, s[0], s[1], s[2], foot, plan, m, g, projection)
+def _deriv(s, f_leg, foot, fext, m, g, projection, out):
+    fx, fy, fz = applied_leg_force(f_leg[0], f_leg[1], f_leg[2], s[0], s[1], s[2], foot,
+                                   projection)  # fmt: skip
     out[0] = s[3]
     out[1] = s[4]
     out[2] = s[5]
@@ -68,26 +82,47 @@ def _deriv(ts, s, foot, plan, fext, m, g, projection, out):
 
 
 @jit
-def stance_rk4(ts, s, h, foot, plan, fext, m, g, projection, work):
-    """Advance the stance state ``s`` (6,) in place by ``h`` with one classical RK4 step.
+def stance_rk4(
+    s: np.ndarray, h: float, f_leg: np.ndarray, foot: np.ndarray, fext: np.ndarray, m: float,
+    g: float, projection: bool, work: np.ndarray,
+) -> None:  # fmt: skip
+    """Advance the stance state ``s`` (6,) in place by ``h`` [s] with one classical RK4 step.
 
-    ``work`` is a (5, 6) scratch array.
+    Parameters
+    ----------
+    s
+        CoM position [m] and velocity [m/s], (6,); overwritten.
+    h
+        Step [s].
+    f_leg
+        (3, 3): the commanded leg force [N] at the RK4 nodes, rows at the start, the middle
+        and the end of the step (a time-varying command such as Eq. 28's is sampled there).
+    foot
+        Stance foot position (3,) [m].
+    fext
+        External force (3,) [N], constant over the step.
+    m, g
+        Mass [kg] and gravitational acceleration [m/s^2].
+    projection
+        Apply Eq. (29) (see :func:`applied_leg_force`).
+    work
+        (5, 6) scratch array.
     """
     k1 = work[0]
     k2 = work[1]
     k3 = work[2]
     k4 = work[3]
     tmp = work[4]
-    _deriv(ts, s, foot, plan, fext, m, g, projection, k1)
+    _deriv(s, f_leg[0], foot, fext, m, g, projection, k1)
     for i in range(6):
         tmp[i] = s[i] + 0.5 * h * k1[i]
-    _deriv(ts + 0.5 * h, tmp, foot, plan, fext, m, g, projection, k2)
+    _deriv(tmp, f_leg[1], foot, fext, m, g, projection, k2)
     for i in range(6):
         tmp[i] = s[i] + 0.5 * h * k2[i]
-    _deriv(ts + 0.5 * h, tmp, foot, plan, fext, m, g, projection, k3)
+    _deriv(tmp, f_leg[1], foot, fext, m, g, projection, k3)
     for i in range(6):
         tmp[i] = s[i] + h * k3[i]
-    _deriv(ts + h, tmp, foot, plan, fext, m, g, projection, k4)
+    _deriv(tmp, f_leg[2], foot, fext, m, g, projection, k4)
     for i in range(6):
         s[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
 
@@ -130,6 +165,17 @@ def touchdown_within(z, vz, az, z_td, h):
         if 0.0 <= tau <= h and vz + az * tau < 0.0 and (best < 0.0 or tau < best):
             best = tau
     return best
+
+
+@jit
+def state_status(s: np.ndarray, z_floor: float) -> int:
+    """0 for a valid CoM state ``s`` (6,); :data:`NON_FINITE_STATE` or :data:`COM_BELOW_FLOOR`."""
+    for i in range(6):
+        if not math.isfinite(s[i]):
+            return NON_FINITE_STATE
+    if s[2] <= z_floor:
+        return COM_BELOW_FLOOR
+    return 0
 
 
 # ------------------------------------------------------------------ external forces

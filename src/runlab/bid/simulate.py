@@ -1,17 +1,18 @@
-"""Closed-loop simulation of the point-mass biped under BID control (Sec. III-A state machine).
+"""Closed-loop simulation of the point-mass biped under BID control: controller + plant.
 
-The controller runs at a fixed sampling time ``dt`` (1 ms by default). At every flight tick it
-re-plans both previewed stances from the measured CoM state (Sec. III-F) and moves the swing
-feet toward the foot targets. Touchdown (CoM below ``z_TD`` with ``zdot < 0``) is located
-exactly inside the tick (flight is ballistic); at touchdown the stance plan is made from the
-touchdown state and the foot is put on the floor at its target (the plan's mean CMP).
-During stance the plan is fixed and its force law (28)-(29) is evaluated inside the plant
-integration (RK4, one step per tick); take-off happens exactly ``T_s`` after touchdown.
-External forces are held constant over each tick.
+The loop only connects :mod:`runlab.bid.controller` (the state machine of Sec. III-A) to
+:mod:`runlab.bid.plant` (the point mass) and records. The controller runs at a fixed sampling
+time ``dt`` (1 ms by default). In flight the plant is ballistic, so the guard crossing (CoM
+below the controller's ``z_TD`` with ``zdot < 0``) is located exactly inside the tick; there
+the controller plans the stance from the touchdown state. In stance the plant integrates the
+controller's force law (28) through the point-foot leg (29) with one RK4 step per tick; the
+controller takes off exactly ``T_s`` after touchdown. External forces are held constant over
+each tick.
 
 A failure (CoM at or below the floor, a touchdown height at or below the floor, a plan that
-does not exist, a non-finite state) stops the run: the result carries the reason, the time
-and the state; no NaN is produced.
+does not exist, a non-finite state) stops the run: the result carries a
+:class:`~runlab.hybrid.failure.Failure` with the reason, a message, the time and the state;
+no NaN is produced.
 """
 
 from __future__ import annotations
@@ -22,140 +23,159 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runlab.bid._jit import jit
-from runlab.bid.flight import touchdown_height
+from runlab._jit import jit
+from runlab.bid import plant
+from runlab.bid.controller import (
+    CP_T_S,
+    CS_FEET,
+    CS_FOOT,
+    CS_LEG,
+    CS_PHASE,
+    CS_PLAN,
+    CS_PV,
+    CS_TARGET,
+    CS_TS,
+    STANCE,
+    BIDController,
+    controller_advance,
+    controller_tick,
+    controller_touchdown,
+    guard_height,
+    stance_force,
+)
 from runlab.bid.horizontal import cmp_limit
 from runlab.bid.params import BIDParams
-from runlab.bid.planner import (
-    PV_FOOT1,
-    PV_FOOT2,
-    PV_PX1,
-    PV_PY1,
-    PV_PZ1,
-    PV_SIZE,
-    PV_T_TD2,
-    PV_TARGET2,
-    STATUS_REASONS,
-    preview_kernel,
-)
+from runlab.bid.planner import PV_TARGET2, STATUS_MESSAGES, STATUS_REASONS
 from runlab.bid.plant import (
     applied_leg_force,
-    desired_leg_force,
     flight_advance,
     sample_force,
     stance_rk4,
+    state_status,
     touchdown_within,
 )
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.errors import InvalidParameter
+from runlab.hybrid.failure import Failure, HasFailure
 
-COM_BELOW_FLOOR = 4
-NON_FINITE_STATE = 5
-REASONS = {**STATUS_REASONS, COM_BELOW_FLOOR: "com_below_floor",
-           NON_FINITE_STATE: "non_finite_state"}  # fmt: skip
-SWING_CLEARANCE = 0.1  # [m] apex height of the swing-foot reference above the floor
+REASONS = {**STATUS_REASONS, **plant.STATUS_REASONS}
+MESSAGES = {**STATUS_MESSAGES, **plant.STATUS_MESSAGES}
+
+# Columns of the per-tick record.
+R_STATE = 0  # 6
+R_PHASE = 6
+R_LEG = 7
+R_FEET = 8  # 2 x 3
+R_TARGETS = 14  # 2 x 2
+R_FCMD = 18  # 3
+R_FAPP = 21  # 3
+R_CMP = 24  # 2
+R_SIZE = 26
+# Columns of the per-stance record.
+S_T_TD = 0
+S_T_TO = 1
+S_LEG = 2
+S_FOOT = 3  # 3
+S_PLAN = 6  # 17
+S_TD = 23  # 6
+S_TO = 29  # 6
+S_TARGET2 = 35  # 2
+S_MAXLEG = 37
+S_SIZE = 38
 
 
 @jit
-def _swing(lo, t0, target, t1, t, z_floor, out):
-    """Swing-foot reference: quintic smoothstep in x, y and a quartic bump in z (Sec. III-E)."""
-    tau = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
-    tau = min(max(tau, 0.0), 1.0)
-    s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau))
-    out[0] = lo[0] + (target[0] - lo[0]) * s
-    out[1] = lo[1] + (target[1] - lo[1]) * s
-    out[2] = z_floor + 16.0 * SWING_CLEARANCE * tau * tau * (1.0 - tau) * (1.0 - tau)
+def _record_tick(row, s, cs, cp, m, g, z_floor, projection):
+    """Record the state, the controller's outputs and the plant's leg force at a tick."""
+    for i in range(6):
+        row[R_STATE + i] = s[i]
+    row[R_PHASE] = cs[CS_PHASE]
+    row[R_LEG] = cs[CS_LEG]
+    for i in range(6):
+        row[R_FEET + i] = cs[CS_FEET + i]
+    for i in range(4):
+        row[R_TARGETS + i] = cs[CS_TARGET + i]
+    leg = int(cs[CS_LEG])
+    if cs[CS_PHASE] != STANCE:  # flight: no force; the CMP column holds the next foot target
+        for i in range(6):
+            row[R_FCMD + i] = 0.0
+        row[R_CMP] = cs[CS_TARGET + 2 * leg]
+        row[R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
+        return
+    ts = cs[CS_TS]
+    fdx, fdy, fdz = stance_force(cs, cp, ts)
+    foot = cs[CS_FOOT : CS_FOOT + 3]
+    fax, fay, faz = applied_leg_force(fdx, fdy, fdz, s[0], s[1], s[2], foot, projection)
+    row[R_FCMD] = fdx
+    row[R_FCMD + 1] = fdy
+    row[R_FCMD + 2] = fdz
+    row[R_FAPP] = fax
+    row[R_FAPP + 1] = fay
+    row[R_FAPP + 2] = faz
+    if faz > 1e-9 * m * g:  # CMP of the applied force
+        h = (s[2] - z_floor) / faz
+        row[R_CMP] = s[0] - fax * h
+        row[R_CMP + 1] = s[1] - fay * h
+    else:  # force vanishes at TD and TO: the limit of the plan's CMP (Eq. 21)
+        plan = cs[CS_PLAN : CS_PLAN + 17]
+        T_s = cp[CP_T_S]
+        row[R_CMP] = cmp_limit(ts, T_s, plan[5:11], plan[0:5], z_floor)
+        row[R_CMP + 1] = cmp_limit(ts, T_s, plan[11:17], plan[0:5], z_floor)
 
 
 @jit
-def _loop(
-    s, leg, dt, nsteps, nom, cmd, phi, fext,
-    m, g, T_s, z_floor, dz_apex, dz_TD, d_min, sway, n_cmp, projection,
-    o_state, o_phase, o_leg, o_feet, o_fcmd, o_fapp, o_cmp, o_targets,
-    st_t, st_leg, st_foot, st_plan, st_td, st_to, st_tto, st_target2, st_maxleg,
-    ap_t, ap_pos, fail_state, guard_desired,
-):  # fmt: skip
-    pv = np.zeros(PV_SIZE)
+def _record_apex(ap, na, t, s, fe, m, g, h):
+    """Record the apex of the flight step ``[t, t + h]`` if it lies inside; return the count."""
+    az = fe[2] / m - g
+    vz0 = s[5]
+    if vz0 > 0.0 and vz0 + az * h <= 0.0 and na < ap.shape[0]:
+        ta = -vz0 / az
+        ap[na, 0] = t + ta
+        ap[na, 1] = s[0] + s[3] * ta + 0.5 * fe[0] / m * ta * ta
+        ap[na, 2] = s[1] + s[4] * ta + 0.5 * fe[1] / m * ta * ta
+        ap[na, 3] = s[2] + vz0 * ta + 0.5 * az * ta * ta
+        na += 1
+    return na
+
+
+@jit
+def _record_touchdown(row, t, s, cs):
+    """Record a touchdown at ``t``: leg, foot, plan, state and the planned CoM at TD2."""
+    row[S_T_TD] = t
+    row[S_LEG] = cs[CS_LEG]
+    for j in range(3):
+        row[S_FOOT + j] = cs[CS_FOOT + j]
+    for j in range(17):
+        row[S_PLAN + j] = cs[CS_PLAN + j]
+    for j in range(6):
+        row[S_TD + j] = s[j]
+    row[S_TARGET2] = cs[CS_PV + PV_TARGET2]
+    row[S_TARGET2 + 1] = cs[CS_PV + PV_TARGET2 + 1]
+
+
+@jit
+def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection, rec, st, ap):
+    """Run controller and plant over ``nsteps`` ticks, recording into ``rec``, ``st``, ``ap``.
+
+    Returns ``(k, stances, apexes, status, t_fail)``: ``k`` the last tick (one past it when
+    the plant failed inside it), and the counts of recorded stances and apexes.
+    """
     work = np.zeros((5, 6))
-    plan = np.zeros(17)
-    foot = np.zeros(3)  # stance foot
-    feet = np.zeros((2, 3))
-    lo = np.zeros((2, 2))  # lift-off positions of the feet
-    lo_t = np.zeros(2)
-    target = np.zeros((2, 2))  # foot targets, per leg
-    t_arrive = np.zeros(2)
-    for i in range(2):
-        lo[i, 0] = s[0]
-        lo[i, 1] = s[1]
-        feet[i, 0] = s[0]
-        feet[i, 1] = s[1]
-        feet[i, 2] = z_floor
-        target[i, 0] = s[0]
-        target[i, 1] = s[1]
-    phase = 0
-    ts = 0.0
-    t_td = 0.0
+    f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
     ns = 0
     na = 0
     status = 0
     t_fail = math.nan
     maxleg = 0.0
+    k = 0
     for k in range(nsteps + 1):
         t = k * dt
-        side = 1.0 if leg == 0 else -1.0
-        # ---------------- controller at tick k
-        if phase == 0:
-            status = preview_kernel(
-                s[0], s[1], s[2], s[3], s[4], s[5], t, False, nom[k, 0], nom[k, 1],
-                cmd[k, 0], cmd[k, 1], phi[k], cmd[k, 2], side, T_s, g, z_floor, dz_apex, dz_TD,
-                d_min, sway, n_cmp, pv,
-            )  # fmt: skip
-            if status != 0:
-                t_fail = t
-                break
-            other = 1 - leg
-            target[leg, 0] = pv[PV_FOOT1]
-            target[leg, 1] = pv[PV_FOOT1 + 1]
-            t_arrive[leg] = t + pv[1]
-            target[other, 0] = pv[PV_FOOT2]
-            target[other, 1] = pv[PV_FOOT2 + 1]
-            t_arrive[other] = pv[PV_T_TD2]
-            for i in range(2):
-                _swing(lo[i], lo_t[i], target[i], t_arrive[i], t, z_floor, feet[i])
-            fdx = fdy = fdz = fax = fay = faz = 0.0
-            cx = target[leg, 0]
-            cy = target[leg, 1]
-        else:
-            other = 1 - leg
-            _swing(lo[other], lo_t[other], target[other], t_arrive[other], t, z_floor,
-                   feet[other])  # fmt: skip
-            fdx, fdy, fdz = desired_leg_force(ts, plan, m, g)
-            fax, fay, faz = applied_leg_force(ts, s[0], s[1], s[2], foot, plan, m, g, projection)
-            if faz > 1e-9 * m * g:
-                h = (s[2] - z_floor) / faz
-                cx = s[0] - fax * h
-                cy = s[1] - fay * h
-            else:  # force vanishes at TD and TO: the limit of the plan's CMP (Eq. 21)
-                cx = cmp_limit(ts, T_s, plan[5:11], plan[0:5], z_floor)
-                cy = cmp_limit(ts, T_s, plan[11:17], plan[0:5], z_floor)
-        # ---------------- record tick k
-        for i in range(6):
-            o_state[k, i] = s[i]
-        o_phase[k] = phase
-        o_leg[k] = leg
-        for i in range(2):
-            for j in range(3):
-                o_feet[k, i, j] = feet[i, j]
-            o_targets[k, i, 0] = target[i, 0]
-            o_targets[k, i, 1] = target[i, 1]
-        o_fcmd[k, 0] = fdx
-        o_fcmd[k, 1] = fdy
-        o_fcmd[k, 2] = fdz
-        o_fapp[k, 0] = fax
-        o_fapp[k, 1] = fay
-        o_fapp[k, 2] = faz
-        o_cmp[k, 0] = cx
-        o_cmp[k, 1] = cy
+        status = controller_tick(cs, cp, t, s, nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1],
+                                 phi[k], cmd[k, 2])  # fmt: skip
+        if status != 0:
+            t_fail = t
+            break
+        _record_tick(rec[k], s, cs, cp, m, g, z_floor, projection)
         if k == nsteps:
             break
         # ---------------- plant over [t, t + dt]
@@ -163,114 +183,48 @@ def _loop(
         rem = dt
         tt = t
         while rem > 1e-14 and status == 0:
-            if phase == 0:
-                if guard_desired:  # Sec. III-A read literally: z_TD = z_floor + dz_TD,des
-                    z_td = z_floor + dz_TD
-                else:  # the touchdown height that the planner previews, Eq. (7)
-                    z_td = z_floor + touchdown_height(s[2], s[5], z_floor, dz_TD, d_min, g)
-                az = fe[2] / m - g
-                vz0 = s[5]
-                tau = touchdown_within(s[2], s[5], az, z_td, rem)
+            if cs[CS_PHASE] != STANCE:
+                z_td = guard_height(cs, cp, s)
+                tau = touchdown_within(s[2], s[5], fe[2] / m - g, z_td, rem)
                 h = rem if tau < 0.0 else tau
-                if vz0 > 0.0 and vz0 + az * h <= 0.0 and na < ap_t.size:  # apex inside
-                    ta = -vz0 / az
-                    ap_t[na] = tt + ta
-                    ap_pos[na, 0] = s[0] + s[3] * ta + 0.5 * fe[0] / m * ta * ta
-                    ap_pos[na, 1] = s[1] + s[4] * ta + 0.5 * fe[1] / m * ta * ta
-                    ap_pos[na, 2] = s[2] + vz0 * ta + 0.5 * az * ta * ta
-                    na += 1
+                na = _record_apex(ap, na, tt, s, fe, m, g, h)
                 flight_advance(s, h, fe, m, g)
                 tt += h
                 rem -= h
                 if tau < 0.0:
                     break
-                # ---- touchdown: plan stance 1 from the touchdown state, place the foot.
-                if not z_td > z_floor:
-                    status = 3
-                    break
-                kk = tt - t
-                sd = 1.0 if leg == 0 else -1.0
-                status = preview_kernel(
-                    s[0], s[1], s[2], s[3], s[4], s[5], tt, True,
-                    nom[k, 0] + cmd[k, 0] * kk, nom[k, 1] + cmd[k, 1] * kk,
-                    cmd[k, 0], cmd[k, 1], phi[k] + cmd[k, 2] * kk, cmd[k, 2], sd,
-                    T_s, g, z_floor, dz_apex, dz_TD, d_min, sway, n_cmp, pv,
-                )  # fmt: skip
+                status = controller_touchdown(cs, cp, tt, s)
                 if status != 0:
                     break
-                for i in range(5):
-                    plan[i] = pv[PV_PZ1 + i]
-                for i in range(6):
-                    plan[5 + i] = pv[PV_PX1 + i]
-                    plan[11 + i] = pv[PV_PY1 + i]
-                foot[0] = pv[PV_FOOT1]
-                foot[1] = pv[PV_FOOT1 + 1]
-                foot[2] = z_floor
-                other = 1 - leg
-                target[leg, 0] = foot[0]
-                target[leg, 1] = foot[1]
-                target[other, 0] = pv[PV_FOOT2]
-                target[other, 1] = pv[PV_FOOT2 + 1]
-                t_arrive[other] = pv[PV_T_TD2]
-                for j in range(3):
-                    feet[leg, j] = foot[j]
-                phase = 1
-                ts = 0.0
-                t_td = tt
                 maxleg = 0.0
-                if ns < st_t.size:
-                    st_t[ns] = tt
-                    st_leg[ns] = leg
-                    for j in range(3):
-                        st_foot[ns, j] = foot[j]
-                    for j in range(17):
-                        st_plan[ns, j] = plan[j]
-                    for j in range(6):
-                        st_td[ns, j] = s[j]
-                    st_target2[ns, 0] = pv[PV_TARGET2]
-                    st_target2[ns, 1] = pv[PV_TARGET2 + 1]
+                if ns < st.shape[0]:
+                    _record_touchdown(st[ns], tt, s, cs)
             else:
-                h = min(rem, T_s - ts)
-                stance_rk4(ts, s, h, foot, plan, fe, m, g, projection, work)
-                ts += h
+                ts = cs[CS_TS]
+                h = min(rem, cp[CP_T_S] - ts)
+                for j in range(3):  # nodes ts, ts + 0.5 h, ts + h: (0.5 j) h is exact
+                    f_leg[j, 0], f_leg[j, 1], f_leg[j, 2] = stance_force(cs, cp, ts + 0.5 * j * h)
+                foot = cs[CS_FOOT : CS_FOOT + 3]
+                stance_rk4(s, h, f_leg, foot, fe, m, g, projection, work)
                 tt += h
                 rem -= h
                 d = math.sqrt((s[0] - foot[0]) ** 2 + (s[1] - foot[1]) ** 2
                               + (s[2] - foot[2]) ** 2)  # fmt: skip
                 maxleg = max(maxleg, d)
-                if ts >= T_s - 1e-12:  # ---- take-off
-                    if ns < st_t.size:
-                        st_tto[ns] = tt
-                        st_maxleg[ns] = maxleg
-                        for j in range(6):
-                            st_to[ns, j] = s[j]
-                        ns += 1
-                    phase = 0
-                    lo[leg, 0] = foot[0]
-                    lo[leg, 1] = foot[1]
-                    lo_t[leg] = tt
-                    leg = 1 - leg
-            ok = True
-            for i in range(6):
-                if not math.isfinite(s[i]):
-                    ok = False
-            if not ok:
-                status = NON_FINITE_STATE
-            elif s[2] <= z_floor:
-                status = COM_BELOW_FLOOR
+                if controller_advance(cs, cp, tt, h) and ns < st.shape[0]:
+                    st[ns, S_T_TO] = tt
+                    st[ns, S_MAXLEG] = maxleg
+                    for j in range(6):
+                        st[ns, S_TO + j] = s[j]
+                    ns += 1
+            status = state_status(s, z_floor)
         if status != 0:
-            t_fail = tt
-            for i in range(6):
-                fail_state[i] = s[i]
-            return k + 1, ns, na, status, t_fail, t_td
-    if status != 0:
-        for i in range(6):
-            fail_state[i] = s[i]
-    return min(k, nsteps), ns, na, status, t_fail, t_td
+            return k + 1, ns, na, status, tt
+    return min(k, nsteps), ns, na, status, t_fail
 
 
 @dataclass
-class BIDRun:
+class BIDRun(HasFailure):
     """Time series and events of a closed-loop BID run.
 
     Per control tick ``k`` (time ``t[k]``, state at the start of the tick and the commands
@@ -310,9 +264,9 @@ class BIDRun:
         touchdown), ``max_leg_length``.
     apexes : dict of ndarray
         ``t`` and ``pos`` (3) of every flight apex.
-    failure_reason : str or None
-    failure_time : float or None
-    failure_state : ndarray or None
+    failure : runlab.hybrid.failure.Failure or None
+        Why, when [s] and in which CoM state (6,) the run stopped early; ``None`` if it did
+        not (then :attr:`fell` is False).
     wall_time_s : float
     """
 
@@ -334,15 +288,8 @@ class BIDRun:
     joystick: np.ndarray
     stances: dict = field(default_factory=dict)
     apexes: dict = field(default_factory=dict)
-    failure_reason: str | None = None
-    failure_time: float | None = None
-    failure_state: np.ndarray | None = None
+    failure: Failure | None = None
     wall_time_s: float = 0.0
-
-    @property
-    def fell(self) -> bool:
-        """Whether the run stopped on a failure."""
-        return self.failure_reason is not None
 
     @property
     def control_steps(self) -> int:
@@ -352,21 +299,21 @@ class BIDRun:
     @property
     def sim_time_s(self) -> float:
         """Simulated time [s]."""
-        return float(self.failure_time if self.fell else (self.t[-1] if self.t.size else 0.0))
+        return float(self.failure.time if self.fell else (self.t[-1] if self.t.size else 0.0))
 
     def summary(self) -> dict:
         """JSON-ready common summary: fell, failure, times, steps."""
+        f = self.failure
         return {
             "fell": self.fell,
-            "failure_reason": self.failure_reason,
-            "failure_time_s": self.failure_time,
-            "failure_state": None if self.failure_state is None else
-            [float(v) for v in self.failure_state],
+            "failure_reason": None if f is None else f.reason,
+            "failure_time_s": None if f is None else f.time,
+            "failure_state": None if f is None else [float(v) for v in f.state],
             "sim_time_s": self.sim_time_s,
             "wall_time_s": self.wall_time_s,
             "control_steps": self.control_steps,
             "stances": int(self.stances["t_td"].size) if self.stances else 0,
-        }  # fmt: skip
+        }
 
 
 def _vec(name, v, n):
@@ -374,6 +321,12 @@ def _vec(name, v, n):
     if a.shape != (n,) or not np.all(np.isfinite(a)):
         raise InvalidParameter(name, v, f"a finite vector of length {n}")
     return a
+
+
+def _failure(status: int, t: float, state: np.ndarray) -> Failure:
+    x, y, z = state[:3]
+    message = f"{MESSAGES[status]} (CoM at ({x:.4g}, {y:.4g}, {z:.4g}) m at t = {t:.6g} s)"
+    return Failure(REASONS[status], message, float(t), state.copy())
 
 
 def simulate(
@@ -426,60 +379,44 @@ def simulate(
     p = BIDParams() if p is None else p
     if not (math.isfinite(duration) and duration > 0):
         raise InvalidParameter("duration", duration, "a finite number > 0 [s]")
-    if not (math.isfinite(dt) and 0 < dt <= p.T_s):
-        raise InvalidParameter("dt", dt, f"a finite number in (0, T_s = {p.T_s:g}] [s]")
-    if touchdown_guard not in ("predicted", "desired"):
-        raise InvalidParameter("touchdown_guard", touchdown_guard, "'predicted' or 'desired'")
-    if first_leg not in (0, 1):
-        raise InvalidParameter("first_leg", first_leg, "0 (left) or 1 (right)")
+    ctrl = BIDController(p, joystick, first_leg=first_leg, heading0=heading0, dt=dt,
+                         touchdown_guard=touchdown_guard)  # fmt: skip
     pos0 = (0.0, 0.0, p.z_floor + p.dz_apex) if pos0 is None else pos0
     pos0 = _vec("pos0", pos0, 3)
     vel0 = _vec("vel0", vel0, 3)
     if not pos0[2] > p.z_floor:
         raise InvalidParameter("pos0[2]", pos0[2], f"> z_floor = {p.z_floor:g} [m]")
-    if not math.isfinite(heading0):
-        raise InvalidParameter("heading0", heading0, "a finite number [rad]")
     n = round(duration / dt)
     t = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t)
     nom, phi = integrate_joystick(cmd, dt, pos0[:2], heading0)
     fext = sample_force(external_force, t)
     ms = int(duration / p.T_s) + 2
-    o = {
-        "state": np.zeros((n + 1, 6)), "phase": np.zeros(n + 1, np.int8),
-        "leg": np.zeros(n + 1, np.int8), "feet": np.zeros((n + 1, 2, 3)),
-        "fcmd": np.zeros((n + 1, 3)), "fapp": np.zeros((n + 1, 3)), "cmp": np.zeros((n + 1, 2)),
-        "targets": np.zeros((n + 1, 2, 2)),
-    }  # fmt: skip
-    st = {
-        "t_td": np.zeros(ms), "leg": np.zeros(ms, np.int8), "foot": np.zeros((ms, 3)),
-        "plan": np.zeros((ms, 17)), "td_state": np.zeros((ms, 6)),
-        "to_state": np.zeros((ms, 6)), "t_to": np.zeros(ms), "target2": np.zeros((ms, 2)),
-        "max_leg_length": np.zeros(ms),
-    }  # fmt: skip
-    ap = {"t": np.zeros(ms + 2), "pos": np.zeros((ms + 2, 3))}
-    fail_state = np.zeros(6)
+    rec = np.zeros((n + 1, R_SIZE))
+    st = np.zeros((ms, S_SIZE))
+    ap = np.zeros((ms + 2, 4))
     s = np.concatenate([pos0, vel0])
+    ctrl.start(0.0, s)
     t0 = time.perf_counter()
-    k, ns, na, status, t_fail, _ = _loop(
-        s, first_leg, dt, n, nom, cmd, phi, fext,
-        p.m, p.g, p.T_s, p.z_floor, p.dz_apex, p.dz_TD, p.d_apex_TD_min, p.dx_com_TD,
-        p.n_cmp, p.projection,
-        o["state"], o["phase"], o["leg"], o["feet"], o["fcmd"], o["fapp"], o["cmp"],
-        o["targets"], st["t_td"], st["leg"], st["foot"], st["plan"], st["td_state"],
-        st["to_state"], st["t_to"], st["target2"], st["max_leg_length"],
-        ap["t"], ap["pos"], fail_state, touchdown_guard == "desired",
-    )  # fmt: skip
+    k, ns, na, status, t_fail = _loop(s, dt, n, nom, cmd, phi, fext, ctrl.cs, ctrl.cp, p.m, p.g,
+                                      p.z_floor, p.projection, rec, st, ap)  # fmt: skip
     wall = time.perf_counter() - t0
     kk = k + 1 if status == 0 else k  # samples recorded
-    stances = {key: v[:ns] for key, v in st.items()}
+    rec = rec[:kk]
+    col = lambda a, w: np.ascontiguousarray(rec[:, a : a + w])  # noqa: E731
+    stcol = lambda a, w: np.ascontiguousarray(st[:ns, a : a + w])  # noqa: E731
+    stances = {
+        "t_td": st[:ns, S_T_TD].copy(), "leg": st[:ns, S_LEG].astype(np.int8),
+        "foot": stcol(S_FOOT, 3), "plan": stcol(S_PLAN, 17), "td_state": stcol(S_TD, 6),
+        "to_state": stcol(S_TO, 6), "t_to": st[:ns, S_T_TO].copy(),
+        "target2": stcol(S_TARGET2, 2), "max_leg_length": st[:ns, S_MAXLEG].copy(),
+    }  # fmt: skip
     return BIDRun(
-        params=p, dt=dt, t=t[:kk], pos=o["state"][:kk, :3], vel=o["state"][:kk, 3:],
-        phase=o["phase"][:kk], leg=o["leg"][:kk], feet=o["feet"][:kk],
-        foot_targets=o["targets"][:kk], force_cmd=o["fcmd"][:kk], force_leg=o["fapp"][:kk],
-        force_ext=fext[:kk], cmp=o["cmp"][:kk], ref_pos=nom[:kk], ref_heading=phi[:kk],
-        joystick=cmd[:kk], stances=stances, apexes={"t": ap["t"][:na], "pos": ap["pos"][:na]},
-        failure_reason=REASONS.get(status) if status else None,
-        failure_time=float(t_fail) if status else None,
-        failure_state=fail_state.copy() if status else None, wall_time_s=wall,
+        params=p, dt=dt, t=t[:kk], pos=col(R_STATE, 3), vel=col(R_STATE + 3, 3),
+        phase=rec[:, R_PHASE].astype(np.int8), leg=rec[:, R_LEG].astype(np.int8),
+        feet=col(R_FEET, 6).reshape(kk, 2, 3), foot_targets=col(R_TARGETS, 4).reshape(kk, 2, 2),
+        force_cmd=col(R_FCMD, 3), force_leg=col(R_FAPP, 3), force_ext=fext[:kk],
+        cmp=col(R_CMP, 2), ref_pos=nom[:kk], ref_heading=phi[:kk], joystick=cmd[:kk],
+        stances=stances, apexes={"t": ap[:na, 0].copy(), "pos": ap[:na, 1:4].copy()},
+        failure=_failure(status, t_fail, s) if status else None, wall_time_s=wall,
     )  # fmt: skip

@@ -22,8 +22,9 @@ import math
 
 import numpy as np
 
-from runlab.bid._jit import jit
+from runlab._jit import jit
 from runlab.bid.params import BIDParams
+from runlab.bid.poly import poly
 from runlab.errors import InvalidParameter, StepFailure
 
 
@@ -79,10 +80,7 @@ def vertical_coefficients(
 @jit
 def takeoff_state(T_s: float, pz: np.ndarray) -> tuple[float, float]:
     """Take-off height and vertical velocity ``(z_TO, zdot_TO)``, Eqs. (12)-(13)."""
-    T = T_s
-    z = pz[0] + T * (pz[1] + T * (pz[2] + T * (pz[3] + T * pz[4])))
-    zd = pz[1] + T * (2.0 * pz[2] + T * (3.0 * pz[3] + T * 4.0 * pz[4]))
-    return z, zd
+    return poly(pz, T_s, 0), poly(pz, T_s, 1)
 
 
 def _finite(name: str, value: float) -> float:

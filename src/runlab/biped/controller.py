@@ -2,19 +2,20 @@
 
 Tasks (Eq. 14): ``w = [r_COM - r_f1; r_COM - r_f2]``, primary leg first.
 
-- Stance: the primary (stance) leg makes the COM track the SLIP COM trajectory in world
+- Stance: the primary (stance) leg makes the COM track the planned COM trajectory in world
   coordinates; the secondary (swing) leg mirrors the primary horizontally,
   ``w2_x = -w1_x``, and holds its foot ``clearance`` above the ground.
-- Flight: the primary leg (the next stance leg) moves its foot to the SLIP touchdown target,
-  shifted by the trunk controller's ``dx_u``, arriving at the SLIP's touchdown time with
-  zero horizontal ground speed and a small downward speed: a quintic in height, and in x a
-  brake-hover-retract path of quintics relative to the ballistic COM (``SwingPath``). The
-  secondary (just lifted) leg mirrors it horizontally and lifts its foot to ``clearance``.
+- Flight: the primary leg (the next stance leg) moves its foot to the plan's foot target,
+  arriving at the planned touchdown time with zero horizontal ground speed and a small
+  downward speed: a quintic in height, and in x a brake-hover-retract path of quintics
+  relative to the ballistic COM (``SwingPath``). The secondary (just lifted) leg mirrors it
+  horizontally and lifts its foot to ``clearance``.
 - In stance the commanded COM acceleration keeps the implied ground force loaded while the
-  SLIP force builds up (``min_load``) and inside a friction cone (``command_friction``).
-- At liftoff the roles swap and the next SLIP stride is planned by ``deadbeat_step`` from the
-  apex predicted from the (ballistic) liftoff state; at that apex the trunk PID gives ``dx_u``
-  from the measured pitch (Sec. IV-B) and the foot target is updated.
+  template force builds up (``min_load``) and inside a friction cone (``command_friction``).
+- Plans come from a step planner (:mod:`runlab.biped.planners`): at liftoff the next
+  stride, from the measured (ballistic) state; at the apex the foot target of the
+  momentum-based foot placement (Sec. IV-B). The controller only follows a
+  :class:`~runlab.hybrid.StridePlan`: its COM path, event times and foot target.
 - At every role or reference switch a quintic blend takes the measured task state onto the
   new reference, so commanded task states are continuous (the paper's unspecified "slight
   modification" of Eq. 14).
@@ -23,38 +24,29 @@ Torques come from Khatib's operational-space law (Eqs. 12-13): the task accelera
 affine in the torque, ``wdd = E1 S^T tau + b``, with the stance foot's constraint force
 eliminated through Eq. (8); ``tau`` solves ``E1 S^T tau = wdd_des - b`` with
 ``wdd_des = wdd_d + K_d (wd_d - wd) + K_p (w_d - w)``.
+
+The controller keeps no logs: it reports its decisions through the ``record`` callable that
+the simulator passes to :meth:`SlipEmbeddingController.start`.
 """
 
 from __future__ import annotations
 
-import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from runlab.biped.kernel import CompiledDynamics, osc_affine
+from runlab.biped.dynamics import FLIGHT, Backend, BipedDynamics
 from runlab.biped.model import TH, PlanarBiped
-from runlab.biped.simulate import FLIGHT
+from runlab.biped.osc import osc_affine
+from runlab.biped.planners import MeasuredState, ballistic
 from runlab.biped.trajectories import Blend, Quintic, SwingPath
-from runlab.biped.trunk import TrunkPID, stride_model
-from runlab.errors import InvalidParameter, StepFailure
-from runlab.parameters import param, validate
-from runlab.slip.deadbeat import deadbeat_step
-from runlab.slip.options import StanceOptions
-from runlab.slip.params import ApexState, SlipParams
-from runlab.slip.return_map import SlipStep, simulate_step
+from runlab.errors import StepFailure
+from runlab.hybrid.protocols import StepPlanner, StridePlan
+from runlab.parameters import bool_param, param, tuple_param, validate
 
-_PLAN_OPTIONS = StanceOptions(allow_reversal=True)
-
-
-def biped_slip_params(robot: PlanarBiped, stiffness: float = 25_000.0,
-                      rest_length: float = 0.65) -> SlipParams:  # fmt: skip
-    """The SLIP embedded in the robot: its total mass, and runlab's ``k``, ``l0`` choice.
-
-    See :meth:`runlab.slip.SlipParams.robot` for why ``k = 25 kN/m`` and ``l0 = 0.65 m``.
-    """
-    return SlipParams(mass=robot.total_mass, stiffness=stiffness, rest_length=rest_length,
-                      gravity=robot.params.gravity)  # fmt: skip
+Record = Callable[[str, Any], None]
 
 
 @dataclass(frozen=True)
@@ -115,39 +107,16 @@ class ControllerParams:
     command_friction: float = param(0.8, unit="-", lo=0.0, lo_open=True)
     swing_reach: float = param(0.45, unit="m", lo=0.0, hi=2.0, lo_open=True)
     lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)
-    trunk_control: bool = True
-    eigenvalues: tuple[float, float, float] = (0.4, 0.45, 0.5)
+    trunk_control: bool = bool_param(True, source="Sec. IV-B")
+    eigenvalues: tuple[float, float, float] = tuple_param(
+        (0.4, 0.45, 0.5), unit="-", length=3, lo=-1.0, hi=1.0, lo_open=True, hi_open=True,
+        doc="a stable apex-to-apex loop"
+    )
     dx_limit: float = param(0.15, unit="m", lo=0.0, hi=0.5)
 
     def __post_init__(self) -> None:
         validate(self)
-        eig = self.eigenvalues
-        ok = isinstance(eig, tuple | list) and len(eig) == 3 and all(
-            isinstance(x, int | float) and not isinstance(x, bool) and -1.0 < x < 1.0
-            for x in eig
-        )
-        if not ok:
-            raise InvalidParameter(
-                "ControllerParams.eigenvalues", eig, "three real numbers in (-1, 1), a stable loop"
-            )
-        object.__setattr__(self, "eigenvalues", tuple(float(x) for x in eig))
 
-
-@dataclass
-class StrideLog:
-    """What the controller planned and saw at one apex (stride k)."""
-
-    t_apex: float
-    apex: ApexState
-    target: ApexState
-    pitch: float
-    pitch_rate: float
-    dx_u: float
-    damping: float
-    touchdown_angle: float
-    exact: bool
-    predicted_next: tuple[float, float] | None = None  # LTV prediction of (th, thdot)
-    gains: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
 @dataclass
@@ -166,57 +135,39 @@ class _Ref:
 
 
 class SlipEmbeddingController:
-    """Primary/secondary state machine + operational-space control + trunk PID.
+    """Primary/secondary state machine + operational-space control, following a planner.
 
     Parameters
     ----------
     robot
-        The plant model (the controller uses the exact model).
-    targets
-        Desired apex after each stride; the last one is held after the schedule ends.
-    slip
-        SLIP parameters (default :func:`biped_slip_params`).
+        The model the controller uses for its kinematics and dynamics (the exact plant
+        model by default).
+    planner
+        Where the stride plans come from, e.g.
+        :class:`~runlab.biped.planners.MomentumFootPlacement`.
     params
         Gains and shaping.
     dynamics
-        Where the model terms come from: ``"compiled"`` (default,
-        :mod:`runlab.biped.kernel`) or ``"pinocchio"`` (:meth:`PlanarBiped.terms`); the
-        two agree to rounding.
+        Where the model terms come from (:class:`~runlab.biped.dynamics.Backend`); the two
+        agree to rounding.
     """
 
     def __init__(
         self,
         robot: PlanarBiped,
-        targets: list[ApexState],
-        slip: SlipParams | None = None,
+        planner: StepPlanner,
         params: ControllerParams | None = None,
-        dynamics: str = "compiled",
+        dynamics: Backend | str = Backend.COMPILED,
     ) -> None:
-        if not targets:
-            raise InvalidParameter("targets", "[]", "a non-empty list of ApexState")
-        if dynamics == "compiled":
-            self._terms = CompiledDynamics(robot.params).terms
-        elif dynamics == "pinocchio":
-            self._terms = robot.terms
-        else:
-            raise InvalidParameter("dynamics", dynamics, "'compiled' or 'pinocchio'")
+        self._terms = BipedDynamics(robot, dynamics).terms
         self.robot = robot
-        self.targets = list(targets)
-        self.slip = slip or biped_slip_params(robot)
+        self.planner = planner
         self.p = params or ControllerParams()
-        self.pid = TrunkPID(self.p.eigenvalues, robot.params.trunk_inertia, self.p.dx_limit)
+        self.g = robot.params.gravity
         self.primary = 0
-        self.k = 0
-        self.strides: list[StrideLog] = []
-        self.stance_errors: list[float] = []  # |r_COM - r_SLIP| per stance tick [m]
-        self.stance_error_by_stride: dict[int, list[float]] = {}
-        self.foot_errors: list[float] = []  # touchdown foot x vs target [m]
-        self.com_ref_log: list[tuple[float, float, float]] = []  # (t, x, y) per control call
-        self._guess = None
+        self._record: Record = _ignore
+        self._plan: StridePlan | None = None
         self._apex_pending = False
-        self._plan: SlipStep | None = None
-        self._plan_t0 = 0.0
-        self._dx_u = 0.0
         self._td_shift = 0.0
         self._stance_foot = None
         self._lo_state = None  # (t, com, vcom) of the last liftoff / start
@@ -228,31 +179,18 @@ class SlipEmbeddingController:
         self._slip_cache: tuple = (None, None, None, None)  # (t, plan, td_shift, state)
 
     # ---------------------------------------------------------------- planning
-    def _target(self) -> ApexState:
-        return self.targets[min(self.k, len(self.targets) - 1)]
-
-    def _plan_stride(self, t_apex: float, x_apex: float, apex: ApexState) -> None:
-        target = self._target()
-        # The robot's measured apex speed can be a hair below zero when hopping in place.
-        cmd = deadbeat_step(self.slip, apex, target, strict=False, guess=self._guess,
-                            options=_PLAN_OPTIONS)  # fmt: skip
-        self._guess = (cmd.damping, cmd.touchdown_angle)
-        self._plan = simulate_step(self.slip, apex, cmd.damping, cmd.touchdown_angle, x0=x_apex,
-                                   options=_PLAN_OPTIONS)  # fmt: skip
-        self._plan_t0 = t_apex
-        self._cmd = cmd
+    def _plan_stride(self, t: float, c: np.ndarray, cv: np.ndarray) -> None:
+        self._lo_state = (t, c, cv)
+        self._plan = self.planner.plan(MeasuredState("liftoff", t, c, cv))
         self._apex_pending = True
 
     def _ballistic(self, t: float):
         t0, c0, v0 = self._lo_state
-        s = t - t0
-        g = self.slip.gravity
-        p = c0 + v0 * s + np.array([0.0, -0.5 * g * s * s])
-        return p, v0 + np.array([0.0, -g * s]), np.array([0.0, -g])
+        return ballistic(t0, c0, v0, self.g, t)
 
     def _fit_primary_foot(self, t: float, p0, v0, a0) -> None:
         plan = self._plan
-        t_td = self._plan_t0 + plan.t_touchdown
+        t_td = plan.t0 + plan.t_touchdown
         t_td = max(t_td, t + 1e-3)
         self._fit_foot_x(t, t_td, p0[0], v0[0], a0[0])
         if self._foot_y is None or self._foot_y.t1 != t_td:
@@ -261,13 +199,13 @@ class SlipEmbeddingController:
     def _fit_foot_x(self, t: float, t_td: float, px: float, vx: float, ax: float) -> None:
         """Horizontal foot path, as an offset from the ballistic COM (:class:`SwingPath`).
 
-        It ends at the touchdown target (``foot_x + dx_u``) with zero ground speed. The
-        offset is shaped (brake, hover, retract) so the foot does not swing far ahead of the
-        COM mid-flight, where the leg (and the mirrored secondary) would reach full extension.
+        It ends at the plan's foot target with zero ground speed. The offset is shaped
+        (brake, hover, retract) so the foot does not swing far ahead of the COM mid-flight,
+        where the leg (and the mirrored secondary) would reach full extension.
         """
         c0, cv0, ca0 = self._ballistic(t)
         c1, cv1, _ = self._ballistic(t_td)
-        self._foot_x_target = self._plan.foot_x + self._dx_u
+        self._foot_x_target = self._plan.foot_x
         self._foot_x = SwingPath.fit(t, t_td, px - c0[0], vx - cv0[0], ax - ca0[0],
                                      self._foot_x_target - c1[0], -cv1[0],
                                      self.p.swing_reach)  # fmt: skip
@@ -304,11 +242,11 @@ class SlipEmbeddingController:
         return primary, secondary
 
     def _plan_time(self, t: float) -> float:
-        """Time in the planned SLIP step, re-anchored to the actual touchdown."""
-        return t - self._plan_t0 - self._td_shift
+        """Time in the planned stride, re-anchored to the actual touchdown."""
+        return t - self._plan.t0 - self._td_shift
 
     def _slip_com(self, t):
-        # The stance references and the log ask for the same instant several times a tick.
+        # The stance references and the simulator ask for the same instant several times.
         t0, plan, shift, state = self._slip_cache
         if not (t0 == t and plan is self._plan and shift == self._td_shift):
             state = self._plan.com_state_at(self._plan_time(t))
@@ -316,7 +254,7 @@ class SlipEmbeddingController:
         return state
 
     def _loading(self, t: float) -> bool:
-        """In the first half of the planned SLIP stance."""
+        """In the first half of the planned stance."""
         plan = self._plan
         return self._plan_time(t) < 0.5 * (plan.t_touchdown + plan.t_liftoff)
 
@@ -352,103 +290,78 @@ class SlipEmbeddingController:
         Jw = np.vstack([r.com_jacobian(q) - r.foot_jacobian(q, leg) for leg in legs])
         return w, Jw @ v
 
-    # ---------------------------------------------------------------- interface
-    def start(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
-        """Start at an apex (flight, COM vertical velocity ~0)."""
+    def _start_flight(self, t: float, q: np.ndarray, v: np.ndarray, lifted: int) -> None:
+        """Plan from the flight state, aim the primary foot and lift the ``lifted`` one."""
         r = self.robot
-        c, cv = r.com(q), r.com_velocity(q, v)
-        self._lo_state = (t, c, cv)
-        g = self.slip.gravity
-        t_ap = t + cv[1] / g
-        apex_c, _, _ = self._ballistic(t_ap)
-        self._plan_stride(t_ap, apex_c[0], ApexState(apex_c[1], cv[0]))
+        self._plan_stride(t, r.com(q), r.com_velocity(q, v))
         f = r.foot_position(q, self.primary)
         fv = r.foot_jacobian(q, self.primary) @ v
         self._foot_y = None
         self._fit_primary_foot(t, f, fv, np.zeros(2))
-        sec = r.foot_position(q, 1 - self.primary)
+        sec = r.foot_position(q, lifted)
         self._lift = self._lift_trajectory(t, sec[1])
         self._install(t, q, v, self._flight_refs())
 
+    # ---------------------------------------------------------------- interface
+    def start(self, t: float, q: np.ndarray, v: np.ndarray, record: Record | None = None) -> None:
+        """Start in flight near an apex; ``record(kind, value)`` receives the decisions
+        (``"stride"``: a :class:`~runlab.biped.planners.StrideLog` per apex,
+        ``"foot_error"``: touchdown foot x minus its target [m])."""
+        self._record = record or _ignore
+        self._start_flight(t, q, v, 1 - self.primary)
+
     def notify(self, event: str, t: float, q: np.ndarray, v: np.ndarray, leg: int) -> None:
+        """React to a contact event (``"touchdown"`` or ``"liftoff"`` of ``leg``)."""
         r = self.robot
         if event == "touchdown":
             if leg != self.primary:
                 self.primary = leg  # the other foot landed first: it becomes the stance leg
             self._stance_foot = r.foot_position(q, leg)
-            planned = self._plan_t0 + self._plan.t_touchdown
+            planned = self._plan.t0 + self._plan.t_touchdown
             self._td_shift = t - planned
-            x_target = self._plan.foot_x + self._dx_u
-            self.foot_errors.append(float(self._stance_foot[0] - x_target))
+            self._record("foot_error", float(self._stance_foot[0] - self._plan.foot_x))
             if self._apex_pending:  # touchdown before the apex tick: apply the apex update now
                 self._apex_update(t, q, v)
             self._install(t, q, v, self._stance_refs())
-            self.stance_error_by_stride[self.k] = []
         elif event == "liftoff":
-            c, cv = r.com(q), r.com_velocity(q, v)
+            cv = r.com_velocity(q, v)
             if cv[1] <= 0.0:
                 raise StepFailure("no_apex", "the COM is not rising at liftoff", time=t)
-            self.k += 1
-            self._lo_state = (t, c, cv)
-            g = self.slip.gravity
-            t_ap = t + cv[1] / g
-            apex_c, _, _ = self._ballistic(t_ap)
             # The just-lifted leg becomes the secondary; the swing leg becomes primary.
             self.primary = 1 - leg
-            self._plan_stride(t_ap, apex_c[0], ApexState(apex_c[1], cv[0]))
-            f = r.foot_position(q, self.primary)
-            fv = r.foot_jacobian(q, self.primary) @ v
-            self._foot_y = None
-            self._fit_primary_foot(t, f, fv, np.zeros(2))
-            sec = r.foot_position(q, leg)
-            self._lift = self._lift_trajectory(t, sec[1])
-            self._install(t, q, v, self._flight_refs())
+            self._start_flight(t, q, v, leg)
 
     def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
-        """Trunk PID at apex k (Sec. IV-B): new ``dx_u`` and foot target."""
+        """The planner's apex decision (foot placement, Sec. IV-B) and the re-aimed foot."""
         self._apex_pending = False
-        dt = t - self._plan_t0
+        dt = t - self._plan.t0
         th = q[TH] - v[TH] * dt  # back to the apex instant (at most one tick)
-        thd = v[TH]
-        plan, cmd = self._plan, self._cmd
-        if self.p.trunk_control:
-            self._dx_u = self.pid.offset(plan, th, thd)
-        else:
-            self._dx_u = 0.0
-        model = stride_model(plan, self.robot.params.trunk_inertia)
-        pred = model.A @ np.array([th, thd]) + model.B * self._dx_u
-        self.strides.append(StrideLog(
-            t_apex=self._plan_t0, apex=plan.apex, target=self._target(), pitch=th,
-            pitch_rate=thd, dx_u=self._dx_u, damping=cmd.damping,
-            touchdown_angle=cmd.touchdown_angle, exact=cmd.exact,
-            predicted_next=(float(pred[0]), float(pred[1])),
-            gains=tuple(float(g) for g in self.pid.last_gains),
-        ))  # fmt: skip
-        if self._stance_foot is None or t < self._plan_t0 + self._plan.t_touchdown:
+        _, c, cv = self._lo_state
+        self._plan = self.planner.plan(MeasuredState("apex", t, c, cv, th, v[TH]))
+        if self._plan.log is not None:
+            self._record("stride", self._plan.log)
+        if self._stance_foot is None or t < self._plan.t0 + self._plan.t_touchdown:
             # Re-aim the primary foot from its current desired state.
             p, vv, a = self._primary_foot(t)
             self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
 
+    def reference(self, t: float, mode: int) -> np.ndarray:
+        """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""
+        return self._slip_com(t)[0] if mode != FLIGHT else self._ballistic(t)[0]
+
     def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
         """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick."""
-        if mode == FLIGHT and self._apex_pending and t >= self._plan_t0:
+        if mode == FLIGHT and self._apex_pending and t >= self._plan.t0:
             self._stance_foot = None
             self._apex_update(t, q, v)
         T = self._terms(q, v)
         legs = (self.primary, 1 - self.primary)
-        Jf_all, dJf_all = T["Jfeet"], T["dJfeet_v"]
-        Jw = np.vstack([T["Jcom"] - Jf_all[leg] for leg in legs])
-        dJw_v = np.concatenate([T["dJcom_v"] - dJf_all[leg] for leg in legs])
-        w = np.concatenate([T["com"] - T["feet"][leg] for leg in legs])
+        Jf_all, dJf_all = T.Jfeet, T.dJfeet_v
+        Jw = np.vstack([T.Jcom - Jf_all[leg] for leg in legs])
+        dJw_v = np.concatenate([T.dJcom_v - dJf_all[leg] for leg in legs])
+        w = np.concatenate([T.com - T.feet[leg] for leg in legs])
         wd = Jw @ v
-        A, b = osc_affine(T["M"], T["h"], Jw, dJw_v, Jf_all, dJf_all, mode)
-        # The COM reference: the SLIP stance in stance, the ballistic path from liftoff in flight.
-        c_ref = self._slip_com(t)[0] if mode != FLIGHT else self._ballistic(t)[0]
-        self.com_ref_log.append((t, float(c_ref[0]), float(c_ref[1])))
-        if mode != FLIGHT:
-            err = float(np.linalg.norm(T["com"] - c_ref))
-            self.stance_errors.append(err)
-            self.stance_error_by_stride.setdefault(self.k, []).append(err)
+        A, b = osc_affine(T.M, T.h, Jw, dJw_v, Jf_all, dJf_all, mode)
         ref = np.empty(4)
         ref_v = np.empty(4)
         ref_a = np.empty(4)
@@ -458,7 +371,7 @@ class SlipEmbeddingController:
         wdd = ref_a + self.p.kd * (ref_v - wd) + self.p.kp * (ref - w)
         if mode != FLIGHT:
             # lambda = m (r_COM'' + g) with the stance foot fixed (w1 = r_COM - r_f1).
-            g = self.slip.gravity
+            g = self.g
             if self._loading(t):
                 wdd[1] = max(wdd[1], -g * (1.0 - self.p.min_load))
             limit = self.p.command_friction * max(wdd[1] + g, 0.0)
@@ -470,32 +383,5 @@ class SlipEmbeddingController:
                               time=t) from None  # fmt: skip
 
 
-def initial_state(robot: PlanarBiped, apex: ApexState, clearance: float = 0.08,
-                  leg_length: float | None = None) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
-    """An apex state: trunk upright, COM at the apex, feet below the hip.
-
-    The primary leg (0) is at the touchdown length; the secondary (1) is lifted so that its
-    foot is ``clearance`` above the ground at most.
-    """
-    from runlab.biped.model import A1, A2, B1, B2
-
-    dl = robot.params.link_length
-    L = leg_length if leg_length is not None else 0.5
-    q = np.zeros(7)
-    q[1] = 1.0
-    phi = math.acos(L / (2 * dl))
-    q[A1], q[B1] = -math.pi / 2 + phi, -math.pi / 2 - phi
-    q[A2], q[B2] = q[A1], q[B1]
-    # Place the COM at the apex height.
-    com = robot.com(q)
-    q[1] += apex.height - com[1]
-    q[0] -= com[0]
-    # Secondary foot no lower than the primary (shorten it if needed).
-    v = np.zeros(7)
-    v[0] = apex.speed
-    for leg in (0, 1):
-        if robot.foot_position(q, leg)[1] <= 0.01:
-            raise InvalidParameter(
-                "apex.height", apex.height, "high enough that the feet clear the ground at the apex"
-            )
-    return q, v
+def _ignore(kind: str, value: Any) -> None:
+    """The default ``record``: decisions are not kept."""

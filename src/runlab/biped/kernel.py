@@ -21,13 +21,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from runlab._jit import jit
 from runlab.biped.params import BipedParams
-from runlab.hybrid import bracket_update, trial_point
 
 NQ = 7
-_jit = njit(cache=True, nogil=True)
 
 
 def tables(params: BipedParams) -> tuple:
@@ -56,14 +54,14 @@ def tables(params: BipedParams) -> tuple:
     return mass, inertia, C, ang, Cfoot, D, float(p.gravity)
 
 
-@_jit
+@jit
 def _angles(q, v, D):
     phi = D @ q
     phi[0] += 0.5 * math.pi
     return np.cos(phi), np.sin(phi), D @ v
 
 
-@_jit
+@jit
 def _point(c, cs, sn, dphi, D, q, J, a):
     """Position of ``hip + sum_j c_j e(phi_j)``; writes its Jacobian (2, 7) and ``Jdot v``."""
     px, py = q[0], q[1]
@@ -90,7 +88,7 @@ def _point(c, cs, sn, dphi, D, q, J, a):
     return px, py
 
 
-@_jit
+@jit
 def all_terms(q, v, tab):
     """``M, h, com, vcom, Jcom, dJcom_v, feet (2, 2), Jfeet (2, 2, 7), dJfeet_v (2, 2)``."""
     mass, inertia, C, ang, Cfoot, D, g = tab
@@ -137,43 +135,7 @@ def all_terms(q, v, tab):
     return M, h, com, vcom, Jcom, dJcom, feet, Jf, dJf
 
 
-@_jit
-def _cholesky(M):
-    """Lower Cholesky factor of a symmetric positive definite matrix."""
-    n = M.shape[0]
-    L = np.zeros((n, n))
-    for j in range(n):
-        s = M[j, j]
-        for k in range(j):
-            s -= L[j, k] * L[j, k]
-        L[j, j] = math.sqrt(s)
-        for i in range(j + 1, n):
-            s = M[i, j]
-            for k in range(j):
-                s -= L[i, k] * L[j, k]
-            L[i, j] = s / L[j, j]
-    return L
-
-
-@_jit
-def _cho_solve(L, b):
-    n = L.shape[0]
-    y = np.empty(n)
-    for i in range(n):
-        s = b[i]
-        for k in range(i):
-            s -= L[i, k] * y[k]
-        y[i] = s / L[i, i]
-    x = np.empty(n)
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for k in range(i + 1, n):
-            s -= L[k, i] * x[k]
-        x[i] = s / L[i, i]
-    return x
-
-
-@_jit
+@jit
 def feet(q, tab):
     """Positions of both feet [m], shape (2, 2)."""
     Cfoot, D = tab[4], tab[5]
@@ -189,7 +151,7 @@ def feet(q, tab):
     return out
 
 
-@_jit
+@jit
 def com_velocity(q, v, tab):
     """Whole-body COM velocity [m/s], shape (2,), without the rest of :func:`all_terms`."""
     mass, C, D = tab[0], tab[2], tab[5]
@@ -209,133 +171,21 @@ def com_velocity(q, v, tab):
     return out / mt
 
 
-@_jit
-def _constrained(L, J, qf, dJv):
-    """``(qddot, lambda)`` of ``[M, -J^T; J, 0] [qdd; lam] = [M qf; -dJv]`` via the Schur
-    complement ``J M^-1 J^T`` (Eq. 8), with ``L`` the Cholesky factor of ``M``."""
-    X0 = _cho_solve(L, J[0].copy())
-    X1 = _cho_solve(L, J[1].copy())
-    s00 = J[0] @ X0
-    s01 = J[0] @ X1
-    s11 = J[1] @ X1
-    r0 = -dJv[0] - J[0] @ qf
-    r1 = -dJv[1] - J[1] @ qf
-    det = s00 * s11 - s01 * s01
-    lam = np.empty(2)
-    lam[0] = (s11 * r0 - s01 * r1) / det
-    lam[1] = (s00 * r1 - s01 * r0) / det
-    return qf + X0 * lam[0] + X1 * lam[1], lam
 
 
-@_jit
-def accel(q, v, tau, mode, tab):
-    """``(qddot, lambda, vcom)``: flight (``mode < 0``, Eq. 9) or stance on foot ``mode``
-    (Eqs. 7-8, ``lambda`` the ground force on the foot [N])."""
-    M, h, _, vcom, _, _, _, Jf, dJf = all_terms(q, v, tab)
-    rhs = -h
-    rhs[3:] += tau
-    L = _cholesky(M)
-    qf = _cho_solve(L, rhs)
-    if mode < 0:
-        return qf, np.zeros(2), vcom
-    qdd, lam = _constrained(L, Jf[mode], qf, dJf[mode])
-    return qdd, lam, vcom
-
-
-@_jit
-def rk4(q, v, dt, tau, mode, tab):
-    """One classical Runge-Kutta 4 step under a held torque."""
-    a1 = accel(q, v, tau, mode, tab)[0]
-    q2, v2 = q + 0.5 * dt * v, v + 0.5 * dt * a1
-    a2 = accel(q2, v2, tau, mode, tab)[0]
-    q3, v3 = q + 0.5 * dt * v2, v + 0.5 * dt * a2
-    a3 = accel(q3, v3, tau, mode, tab)[0]
-    q4, v4 = q + dt * v3, v + dt * a3
-    a4 = accel(q4, v4, tau, mode, tab)[0]
-    return (q + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4),
-            v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4))  # fmt: skip
-
-
-@_jit
-def events(q, v, tau, mode, tab):
-    """Event values; each fires going from > 0 to <= 0.
-
-    Flight: ``[foot0_y, foot1_y, vcom_y]`` (touchdowns, apex). Stance on leg ``m``:
-    ``[lambda_y, swing_foot_y, 1]`` (liftoff, swing strike, unused).
-    """
-    f = feet(q, tab)
-    out = np.empty(3)
-    if mode < 0:
-        out[0], out[1], out[2] = f[0, 1], f[1, 1], com_velocity(q, v, tab)[1]
-        return out
-    _, lam, _ = accel(q, v, tau, mode, tab)
-    out[0], out[1], out[2] = lam[1], f[1 - mode, 1], 1.0
+@jit
+def com(q, v, tab):
+    """Whole-body COM position [m], shape (2,): the same sums as :func:`all_terms`."""
+    mass, C, D = tab[0], tab[2], tab[5]
+    cs, sn, dphi = _angles(q, v, D)
+    J = np.empty((2, NQ))
+    a = np.empty(2)
+    out = np.zeros(2)
+    mt = 0.0
+    for b in range(mass.size):
+        px, py = _point(C[b], cs, sn, dphi, D, q, J, a)
+        out[0] += mass[b] * px
+        out[1] += mass[b] * py
+        mt += mass[b]
+    out /= mt
     return out
-
-
-@_jit
-def locate(q, v, dt, tau, mode, tab, k, g0, g1):
-    """Illinois search for the step length at which event ``k`` crosses zero (to 1e-10 s)."""
-    lo, hi, flo, fhi, side = 0.0, dt, g0, g1, 0
-    for _ in range(60):
-        hm = trial_point(lo, hi, flo, fhi)
-        qm, vm = rk4(q, v, hm, tau, mode, tab)
-        fm = events(qm, vm, tau, mode, tab)[k]
-        lo, hi, flo, fhi, side = bracket_update(lo, hi, flo, fhi, side, hm, fm)
-        if hi - lo < 1e-10:
-            break
-    return hi
-
-
-@_jit
-def impact(q, v, leg, tab):
-    """Plastic impact of foot ``leg`` (Eq. 10): ``(v+, impulse)``, from
-    ``[M, -J^T; J, 0] [v+; Lambda] = [M v-; 0]``."""
-    M, _, _, _, _, _, _, Jf, _ = all_terms(q, v, tab)
-    L = _cholesky(M)
-    return _constrained(L, Jf[leg], v.copy(), np.zeros(2))
-
-
-@_jit
-def osc_affine(M, h, Jw, dJw_v, Jf, dJf, stance):
-    """Task acceleration affine in the torque, ``wdd = A tau + b`` (Eqs. 8, 12-13).
-
-    In stance the foot's constraint force is eliminated with the dynamically consistent
-    null-space projector ``N = I - M^-1 J^T (J M^-1 J^T)^-1 J``.
-    """
-    Minv = np.linalg.inv(M)
-    MiS = Minv[:, 3:].copy()  # M^-1 S^T
-    if stance < 0:
-        return Jw @ MiS, -(Jw @ (Minv @ h)) + dJw_v
-    J = Jf[stance]
-    MJt = Minv @ J.T
-    Lam = np.linalg.inv(J @ MJt)
-    N = np.eye(NQ) - MJt @ Lam @ J
-    return Jw @ (N @ MiS), Jw @ (-(N @ (Minv @ h)) - MJt @ (Lam @ dJf[stance])) + dJw_v
-
-
-class CompiledDynamics:
-    """The biped's dynamics in compiled closed form, with the interface the loop needs.
-
-    Parameters
-    ----------
-    params
-        The same parameters as the Pinocchio model.
-    """
-
-    def __init__(self, params: BipedParams) -> None:
-        self.params = params
-        self.tab = tables(params)
-
-    def terms(self, q: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
-        """Same keys and values as :meth:`PlanarBiped.terms` (not validated: hot path)."""
-        M, h, com, vcom, Jcom, dJcom, feet, Jf, dJf = all_terms(q, v, self.tab)
-        return {"M": M, "h": h, "com": com, "vcom": vcom, "Jcom": Jcom, "dJcom_v": dJcom,
-                "feet": feet, "Jfeet": Jf, "dJfeet_v": dJf}  # fmt: skip
-
-    def dynamics_terms(self, q: np.ndarray, v: np.ndarray, stance_leg: int | None):
-        """``(M, h, J, Jdot v)`` as :meth:`PlanarBiped.dynamics_terms`."""
-        M, h, _, _, _, _, _, Jf, dJf = all_terms(q, v, self.tab)
-        if stance_leg is None:
-            return M, h, None, None
-        return M, h, Jf[stance_leg], dJf[stance_leg]

@@ -21,6 +21,7 @@ The four hip torques act on ``a1, b1, a2, b2``: ``S = [0_{4x3}, I_4]``.
 from __future__ import annotations
 
 from importlib import resources
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -35,6 +36,40 @@ LEG_JOINTS = ((A1, B1), (A2, B2))
 
 S = np.hstack([np.zeros((4, 3)), np.eye(4)])
 """Actuation selection matrix of Eq. (6): torques on ``a1, b1, a2, b2``."""
+
+
+class Terms(NamedTuple):
+    """The model terms at one state, from either backend (Pinocchio or the closed form).
+
+    Attributes
+    ----------
+    M : (7, 7)
+        Mass matrix of Eq. (6) [kg, kg m, kg m^2].
+    h : (7,)
+        ``C(q, v) v + G(q)`` of Eq. (6) [N, N m].
+    com, vcom : (2,)
+        Whole-body COM position [m] and velocity [m/s].
+    Jcom : (2, 7)
+        COM Jacobian.
+    dJcom_v : (2,)
+        ``Jdot_com v`` [m/s^2].
+    feet : (2, 2)
+        Foot positions, one row per leg [m].
+    Jfeet : (2, 2, 7)
+        Foot Jacobians.
+    dJfeet_v : (2, 2)
+        ``Jdot_foot v`` per leg [m/s^2].
+    """
+
+    M: np.ndarray
+    h: np.ndarray
+    com: np.ndarray
+    vcom: np.ndarray
+    Jcom: np.ndarray
+    dJcom_v: np.ndarray
+    feet: np.ndarray
+    Jfeet: np.ndarray
+    dJfeet_v: np.ndarray
 
 
 def _urdf_text() -> str:
@@ -110,10 +145,6 @@ class PlanarBiped:
     def total_mass(self) -> float:
         """Total mass [kg]."""
         return self.params.total_mass
-
-    def tree_q(self, q: np.ndarray) -> np.ndarray:
-        """Tree coordinates of the Pinocchio model from the 7 coordinates."""
-        return self.G @ q
 
     # ------------------------------------------------------------------ dynamics
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
@@ -193,21 +224,19 @@ class PlanarBiped:
         return 0.5 * float(v @ M @ v) + self.total_mass * self.params.gravity * self.com(q)[1]
 
     # ------------------------------------------------------------------ fast bundle
-    def terms(self, q: np.ndarray, v: np.ndarray) -> dict[str, np.ndarray]:
+    def terms(self, q: np.ndarray, v: np.ndarray) -> Terms:
         """Everything the simulator and controller need at one state, in one pass.
 
-        Returns a dict with ``M`` (7, 7), ``h`` (7,), ``com`` (2,), ``vcom`` (2,),
-        ``Jcom`` (2, 7), ``dJcom_v`` (2,), ``feet`` (2, 2), ``Jfeet`` (2, 2, 7) and
-        ``dJfeet_v`` (2, 2). Inputs are not validated (hot path).
+        The same :class:`Terms` as the compiled closed form
+        (:func:`runlab.biped.kernel.all_terms`). Inputs are not validated (hot path).
         """
         m, d, G = self.model, self.data, self.G
         qt, vt = G @ q, G @ v
         pin.computeAllTerms(m, d, qt, vt)
         Mt = np.triu(d.M) + np.triu(d.M, 1).T
-        out = {"M": G.T @ Mt @ G, "h": G.T @ d.nle}
-        out["com"] = d.com[0][:2].copy()
-        out["vcom"] = d.vcom[0][:2].copy()
-        out["Jcom"] = d.Jcom[:2] @ G
+        com = d.com[0][:2].copy()
+        vcom = d.vcom[0][:2].copy()
+        Jcom = d.Jcom[:2] @ G
         pin.forwardKinematics(m, d, qt, vt, np.zeros(m.nv))
         pin.updateFramePlacements(m, d)
         feet = np.empty((2, 2))
@@ -218,25 +247,28 @@ class PlanarBiped:
             Jf[leg] = pin.getFrameJacobian(m, d, fid, pin.LOCAL_WORLD_ALIGNED)[:2] @ G
             acc = pin.getFrameClassicalAcceleration(m, d, fid, pin.LOCAL_WORLD_ALIGNED)
             dJf[leg] = acc.linear[:2]
-        out["feet"], out["Jfeet"], out["dJfeet_v"] = feet, Jf, dJf
         pin.centerOfMass(m, d, qt, vt, np.zeros(m.nv))
-        out["dJcom_v"] = d.acom[0][:2].copy()
+        return Terms(G.T @ Mt @ G, G.T @ d.nle, com, vcom, Jcom, d.acom[0][:2].copy(), feet,
+                     Jf, dJf)  # fmt: skip
+
+    def leg_points(self, q: np.ndarray) -> list[np.ndarray]:
+        """Each leg's parallelogram as a closed polygon ``[hip, knee A, foot, knee B, hip]``
+        [m], one (5, 2) array per leg (for drawing)."""
+        q = check_state("q", q)
+        pin.framesForwardKinematics(self.model, self.data, self.G @ q)
+        d, m = self.data, self.model
+        out = []
+        for i, fid in enumerate(self._foot_frames, start=1):
+            hip = d.oMi[m.getJointId(f"a{i}")].translation[:2]
+            ka = d.oMi[m.getJointId(f"knee_a{i}")].translation[:2]
+            kb = d.oMi[m.getJointId(f"knee_b{i}")].translation[:2]
+            out.append(np.array([hip, ka, d.oMf[fid].translation[:2], kb, hip]))
         return out
 
-    def dynamics_terms(self, q: np.ndarray, v: np.ndarray, stance_leg: int | None):
-        """``(M, h, J, Jdot v)`` for the integrator; ``J`` is None in flight."""
-        m, d, G = self.model, self.data, self.G
-        qt, vt = G @ q, G @ v
-        pin.crba(m, d, qt)
-        Mt = np.triu(d.M) + np.triu(d.M, 1).T
-        h = G.T @ pin.nonLinearEffects(m, d, qt, vt)
-        if stance_leg is None:
-            return G.T @ Mt @ G, h, None, None
-        fid = self._foot_frames[stance_leg]
-        pin.forwardKinematics(m, d, qt, vt, np.zeros(m.nv))
-        J = pin.computeFrameJacobian(m, d, qt, fid, pin.LOCAL_WORLD_ALIGNED)[:2] @ G
-        dJv = pin.getFrameClassicalAcceleration(m, d, fid, pin.LOCAL_WORLD_ALIGNED).linear[:2]
-        return G.T @ Mt @ G, h, J, dJv.copy()
+    def feet(self, q: np.ndarray) -> np.ndarray:
+        """Positions of both feet [m], shape (2, 2) (not validated: hot path)."""
+        pin.framesForwardKinematics(self.model, self.data, self.G @ q)
+        return np.array([self.data.oMf[f].translation[:2] for f in self._foot_frames])
 
 
 def standing_configuration(

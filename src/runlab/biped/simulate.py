@@ -3,7 +3,8 @@
 Modes: flight (both feet free, Eq. 9) or stance on one foot (pinned, Eqs. 7-8). Each control
 tick holds the torque constant (zero-order hold) over ``dt``, integrated with classical
 Runge-Kutta 4 in ``substeps`` steps. Events are located inside a step by an Illinois
-search on the step length of a single RK4 step (to 1e-10 s):
+search on the step length of a single RK4 step (to 1e-10 s), all in
+:mod:`runlab.biped.dynamics`:
 
 - touchdown: a foot in flight reaches ``y = 0`` moving down; the plastic impact map
   (Eq. 10) resets the velocity and that foot becomes the stance foot;
@@ -11,29 +12,33 @@ search on the step length of a single RK4 step (to 1e-10 s):
 - apex: the COM vertical velocity crosses zero in flight (recorded, nothing changes);
 - swing strike: the swing foot reaches the ground during stance (a failure).
 
-Failures stop the run with the reason, the time and the state: ``pitch_limit``
-(``|th| > 45 deg``), ``hip_too_low``, ``foot_below_ground``, ``leg_singular`` (``a - b``
-near 0 or pi), ``non_finite_state``, ``friction_exceeded``, ``swing_strike`` and those of the
-controller.
+Failures stop the run with the reason, the time and the state (a
+:class:`~runlab.hybrid.Failure`): ``pitch_limit`` (``|th| > 45 deg``), ``hip_too_low``,
+``foot_below_ground``, ``leg_singular`` (``a - b`` near 0 or pi), ``non_finite_state``,
+``friction_exceeded``, ``swing_strike`` and those of the controller.
+
+The simulator records everything: the time series, the events, the COM and the COM
+reference at every control call, and what the controller reports through ``record``.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
-from runlab.biped import kernel
-from runlab.biped.contact import flight_acceleration, impact_map, stance_acceleration
+from runlab.biped.dynamics import BACKENDS, EVENTS, FLIGHT, BipedDynamics
 from runlab.biped.model import LEG_JOINTS, NQ, TH, PlanarBiped, Y, check_state
 from runlab.errors import InvalidParameter, StepFailure
-from runlab.hybrid import illinois
-from runlab.parameters import param, validate
-
-FLIGHT = -1
+from runlab.hybrid.failure import Failure, HasFailure
+from runlab.hybrid.protocols import Controller
+from runlab.parameters import bool_param, choice_param, int_param, param, validate
+from runlab.units import rad
 
 
 @dataclass(frozen=True)
@@ -56,7 +61,8 @@ class SimOptions:
         ``a - b`` within this of 0 (extended) or pi (folded) is a failure [rad].
     dynamics : str
         ``"compiled"`` (default): the closed form of :mod:`runlab.biped.kernel`;
-        ``"pinocchio"``: the Pinocchio model, about 10 times slower, the same to rounding.
+        ``"pinocchio"``: the Pinocchio model, about 10 times slower, the same to rounding
+        (:class:`~runlab.biped.dynamics.Backend`).
     update_on_event : bool
         Recompute the torque at a touchdown or liftoff inside a tick (a contact-triggered
         update, as from a foot switch) instead of holding the previous mode's torque to
@@ -66,53 +72,62 @@ class SimOptions:
     """
 
     dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)
-    substeps: int = 1
+    substeps: int = int_param(1, lo=1, hi=100)
     friction: float = param(1.0, unit="-", lo=0.0, lo_open=True)
-    max_pitch: float = param(math.radians(45.0), unit="rad", lo=0.0, hi=math.pi, lo_open=True)
+    max_pitch: float = param(rad(45.0), unit="rad", lo=0.0, hi=math.pi, lo_open=True)
     min_hip_height: float = param(0.15, unit="m", lo=0.0)
     leg_margin: float = param(0.03, unit="rad", lo=0.0, hi=0.5)
-    dynamics: str = "compiled"
-    update_on_event: bool = True
+    dynamics: str = choice_param("compiled", BACKENDS)
+    update_on_event: bool = bool_param(True)
 
     def __post_init__(self) -> None:
         validate(self)
-        if self.dynamics not in ("compiled", "pinocchio"):
-            raise InvalidParameter("SimOptions.dynamics", self.dynamics,
-                                   "'compiled' or 'pinocchio'")  # fmt: skip
-        if isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or not (
-            1 <= self.substeps <= 100
-        ):
-            raise InvalidParameter("SimOptions.substeps", self.substeps, "an integer in [1, 100]")
 
 
 @dataclass
-class BipedResult:
-    """Time series and events of a biped simulation (one row per control tick)."""
+class BipedResult(HasFailure):
+    """Time series and events of a biped simulation.
+
+    Attributes
+    ----------
+    t, q, v, tau, force, mode : ndarray
+        One row per control tick: time [s], state, held torque [N m], ground force on the
+        stance foot [N] (zero in flight), and the mode (-1 flight, else the stance leg).
+    events : list of (t, name, leg)
+        ``"touchdown"``, ``"liftoff"`` and ``"apex"`` events.
+    apexes : list of dict
+        State, COM and COM velocity at each located apex.
+    control_t, control_mode, control_com, control_ref : ndarray
+        One row per controller call (a tick, and again at a contact event inside a tick):
+        time, mode, COM [m] and the controller's COM reference [m] (NaN if it has none).
+    records : dict of list
+        What the controller reported, by kind (``record(kind, value)``).
+    failure : Failure or None
+    """
 
     t: np.ndarray
     q: np.ndarray
     v: np.ndarray
     tau: np.ndarray
-    force: np.ndarray  # ground force on the stance foot [N], zero in flight
-    mode: np.ndarray  # -1 flight, else the stance leg
+    force: np.ndarray
+    mode: np.ndarray
     events: list[tuple[float, str, int]] = field(default_factory=list)
     apexes: list[dict] = field(default_factory=list)
-    failure: str | None = None
-    failure_message: str | None = None
-    failure_time: float | None = None
-    failure_state: np.ndarray | None = None
+    control_t: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    control_mode: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
+    control_com: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    control_ref: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    records: dict[str, list] = field(default_factory=lambda: defaultdict(list))
+    failure: Failure | None = None
     wall_time_s: float = 0.0
     max_constraint_drift: float = 0.0
-
-    @property
-    def fell(self) -> bool:
-        return self.failure is not None
+    min_load: float = 0.0  # [N], below which the friction ratio is not evaluated
+    event_count: dict[str, int] = field(default_factory=lambda: defaultdict(int))
 
     @property
     def sim_time_s(self) -> float:
+        """Simulated time [s]."""
         return float(self.t[-1]) if len(self.t) else 0.0
-
-    min_load: float = 0.0  # [N], below which the friction ratio is not evaluated
 
     @property
     def friction_ratio(self) -> np.ndarray:
@@ -124,103 +139,22 @@ class BipedResult:
         out[ok] = np.abs(self.force[ok, 0]) / fy[ok]
         return out
 
-
-class PinocchioPlant:
-    """Mode-dependent dynamics and event functions from the Pinocchio model (the reference)."""
-
-    def __init__(self, robot: PlanarBiped) -> None:
-        self.robot = robot
-
-    def accel(self, q, v, tau, mode):
-        M, h, J, dJv = self.robot.dynamics_terms(q, v, None if mode == FLIGHT else mode)
-        if mode == FLIGHT:
-            return flight_acceleration(M, h, tau), np.zeros(2)
-        return stance_acceleration(M, h, J, dJv, tau)
-
-    def rk4(self, q, v, h, tau, mode):
-        a1, _ = self.accel(q, v, tau, mode)
-        q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
-        a2, _ = self.accel(q2, v2, tau, mode)
-        q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
-        a3, _ = self.accel(q3, v3, tau, mode)
-        q4, v4 = q + h * v3, v + h * a3
-        a4, _ = self.accel(q4, v4, tau, mode)
-        qn = q + h / 6.0 * (v + 2 * v2 + 2 * v3 + v4)
-        vn = v + h / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
-        return qn, vn
-
-    def events(self, q, v, tau, mode) -> np.ndarray:
-        """Event values, named by :data:`EVENTS`; each fires going from > 0 to <= 0."""
-        r = self.robot
-        if mode == FLIGHT:
-            return np.array([r.foot_position(q, 0)[1], r.foot_position(q, 1)[1],
-                             r.com_velocity(q, v)[1]])  # fmt: skip
-        _, lam = self.accel(q, v, tau, mode)
-        return np.array([lam[1], r.foot_position(q, 1 - mode)[1], 1.0])
-
-    def locate(self, q, v, h, tau, mode, k, g0, g1) -> float:
-        """Illinois search for the step length at which event ``k`` crosses zero."""
-        return illinois(lambda hm: self.events(*self.rk4(q, v, hm, tau, mode), tau, mode)[k],
-                        h, g0, g1)  # fmt: skip
-
-    def impact(self, q, v, leg):
-        M, _, J, _ = self.robot.dynamics_terms(q, v, leg)
-        return impact_map(M, J, v)[0]
-
-    def feet(self, q) -> np.ndarray:
-        return np.array([self.robot.foot_position(q, leg) for leg in (0, 1)])
-
-
-class CompiledPlant:
-    """The same plant through the compiled closed form of :mod:`runlab.biped.kernel`."""
-
-    def __init__(self, robot: PlanarBiped) -> None:
-        self.robot = robot
-        self.tab = kernel.tables(robot.params)
-
-    def accel(self, q, v, tau, mode):
-        qdd, lam, _ = kernel.accel(q, v, tau, mode, self.tab)
-        return qdd, lam
-
-    def rk4(self, q, v, h, tau, mode):
-        return kernel.rk4(q, v, h, tau, mode, self.tab)
-
-    def events(self, q, v, tau, mode) -> np.ndarray:
-        return kernel.events(q, v, tau, mode, self.tab)
-
-    def locate(self, q, v, h, tau, mode, k, g0, g1) -> float:
-        return kernel.locate(q, v, h, tau, mode, self.tab, k, g0, g1)
-
-    def impact(self, q, v, leg):
-        return kernel.impact(q, v, leg, self.tab)[0]
-
-    def feet(self, q) -> np.ndarray:
-        return kernel.feet(q, self.tab)
-
-
-EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1", ""),
-          1: ("liftoff", "strike0", "")}  # fmt: skip
-"""Names of the three event values of each mode."""
-
-
-def make_plant(robot: PlanarBiped, dynamics: str = "compiled"):
-    """The simulator's plant: ``"compiled"`` (default, fast) or ``"pinocchio"`` (reference)."""
-    if dynamics == "compiled":
-        return CompiledPlant(robot)
-    if dynamics == "pinocchio":
-        return PinocchioPlant(robot)
-    raise InvalidParameter("dynamics", dynamics, "'compiled' or 'pinocchio'")
+    def tracking_errors(self) -> np.ndarray:
+        """``|r_COM - r_ref|`` at every controller call in stance [m]."""
+        sel = self.control_mode != FLIGHT
+        pairs = zip(self.control_com[sel], self.control_ref[sel], strict=True)
+        return np.array([np.linalg.norm(c - r) for c, r in pairs])
 
 
 def simulate(
     robot: PlanarBiped,
-    controller,
+    controller: Controller,
     q0: np.ndarray,
     v0: np.ndarray,
     t_end: float,
     *,
     options: SimOptions | None = None,
-    stop: Callable[[], bool] | None = None,
+    stop: Callable[[BipedResult], bool] | None = None,
     progress: Callable[[float], None] | None = None,
 ) -> BipedResult:
     """Simulate the biped in closed loop from a flight state.
@@ -230,8 +164,10 @@ def simulate(
     robot
         The plant.
     controller
-        Object with ``start(t, q, v)``, ``control(t, q, v, mode) -> tau (4,)`` and
-        ``notify(event, t, q, v, leg)`` (events ``"touchdown"``, ``"liftoff"``, ``"apex"``).
+        A :class:`~runlab.hybrid.Controller`: ``start(t, q, v, record)``,
+        ``control(t, q, v, mode) -> tau (4,)`` and ``notify(event, t, q, v, leg)`` (events
+        ``"touchdown"``, ``"liftoff"``, ``"apex"``); optionally ``reference(t, mode)``, the
+        COM position it tracks, which is recorded at every call.
     q0, v0
         Initial state (both feet above the ground) [m, rad], [m/s, rad/s].
     t_end
@@ -239,7 +175,7 @@ def simulate(
     options
         Control rate, integration and failure limits.
     stop
-        Called after each tick; the run ends when it returns True.
+        Called with the result so far after each tick; the run ends when it returns True.
     progress
         Called with the simulated time after each tick.
 
@@ -255,7 +191,7 @@ def simulate(
     for leg in (0, 1):
         if robot.foot_position(q, leg)[1] <= 0.0:
             raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
-    plant = make_plant(robot, opt.dynamics)
+    plant = BipedDynamics(robot, opt.dynamics)
     n_max = math.ceil(t_end / opt.dt) + 1
     T = np.empty(n_max)
     Q, V = np.empty((n_max, NQ)), np.empty((n_max, NQ))
@@ -266,15 +202,25 @@ def simulate(
     res.min_load = 0.01 * weight
     mode, t, n = FLIGHT, 0.0, 0
     foot_anchor = None
+    reference = getattr(controller, "reference", None)
+    c_t: list[float] = []
+    c_mode: list[int] = []
+    c_com: list[np.ndarray] = []
+    c_ref: list[Any] = []
+    no_ref = np.full(2, np.nan)
     wall0 = time.perf_counter()
 
     def fail(reason: str, message: str, tt: float) -> None:
-        res.failure, res.failure_message = reason, message
-        res.failure_time, res.failure_state = tt, np.concatenate([q, v])
+        res.failure = Failure(reason, message, tt, np.concatenate([q, v]))
 
-    def notify(event: str, tt: float, leg: int) -> None:
+    def record(kind: str, value: Any) -> None:
+        res.records[kind].append(value)
+
+    def event(name: str, tt: float, leg: int) -> None:
+        res.events.append((tt, name, leg))
+        res.event_count[name] += 1
         try:
-            controller.notify(event, tt, q, v, leg)
+            controller.notify(name, tt, q, v, leg)
         except StepFailure as err:
             fail(err.reason, str(err), tt)
 
@@ -287,10 +233,14 @@ def simulate(
         if tq.shape != (4,) or not math.isfinite(float(tq.sum())):
             fail("non_finite_state", f"controller returned torques {tq}", tt)
             return None
+        c_t.append(tt)
+        c_mode.append(mode)
+        c_com.append(plant.com(q, v))
+        c_ref.append(reference(tt, mode) if reference is not None else no_ref)
         return tq
 
     try:
-        controller.start(t, q, v)
+        controller.start(t, q, v, record)
     except StepFailure as err:
         fail(err.reason, str(err), t)
     while res.failure is None and t < t_end - 1e-12:
@@ -302,8 +252,7 @@ def simulate(
             lam = plant.accel(q, v, tau, mode)[1]
             if lam[1] <= 0.0:
                 # The new torque unloads the foot at once: liftoff at the tick boundary.
-                res.events.append((t, "liftoff", mode))
-                notify("liftoff", t, mode)
+                event("liftoff", t, mode)
                 mode = FLIGHT
                 foot_anchor = None
                 MODE[n] = mode
@@ -343,22 +292,19 @@ def simulate(
                 v = plant.impact(q, v, leg)
                 mode = leg
                 foot_anchor = plant.feet(q)[leg]
-                res.events.append((t, "touchdown", leg))
-                notify("touchdown", t, leg)
+                event("touchdown", t, leg)
                 switched = True
             elif key == "liftoff":
-                res.events.append((t, "liftoff", mode))
-                notify("liftoff", t, mode)
+                event("liftoff", t, mode)
                 mode = FLIGHT
                 foot_anchor = None
                 switched = True
             elif key == "apex":
-                res.events.append((t, "apex", -1))
                 res.apexes.append(
                     {"t": t, "q": q.copy(), "v": v.copy(), "com": robot.com(q),
                      "vcom": robot.com_velocity(q, v)}
                 )  # fmt: skip
-                notify("apex", t, -1)
+                event("apex", t, -1)
             else:  # swing strike
                 fail("swing_strike", f"swing foot {key[-1]} hit the ground in stance", t)
             if switched and opt.update_on_event and res.failure is None:
@@ -393,12 +339,15 @@ def simulate(
                      f"mu = {opt.friction}", t)  # fmt: skip
         if progress is not None:
             progress(t)
-        if stop is not None and stop():
+        if stop is not None and stop(res):
             break
     if n < n_max:  # the final state
         T[n], Q[n], V[n], MODE[n] = t, q, v, mode
         n += 1
     res.t, res.q, res.v = T[:n].copy(), Q[:n].copy(), V[:n].copy()
     res.tau, res.force, res.mode = TAU[:n].copy(), F[:n].copy(), MODE[:n].copy()
+    res.control_t, res.control_mode = np.array(c_t), np.array(c_mode, dtype=int)
+    res.control_com = np.array(c_com).reshape(-1, 2)
+    res.control_ref = np.array(c_ref, dtype=float).reshape(-1, 2)
     res.wall_time_s = time.perf_counter() - wall0
     return res

@@ -1,54 +1,34 @@
-"""Compiled scalar evaluation of a step's dense output (the controller's hot path).
+"""Compiled dense output of a simulated step (:class:`runlab.slip.SlipStep`).
 
-Same formulas as :meth:`runlab.slip.return_map.SlipStep.com_state`, for one time: exact
-ballistic flights, and in stance the quintic Hermite interpolation of the integrator's
-steps with the acceleration re-evaluated from Eq. (1).
+Flights are exact (:func:`runlab.slip.model.flight`); stance interpolates the integrator's
+accepted steps with quintic Hermite polynomials (:func:`hermite5`) and re-evaluates the
+acceleration from Eq. (1) at the interpolated state. :func:`com_state_at` (one time, the
+biped controller's hot path) and :func:`com_states` (many times, ``SlipStep.com_state``)
+share :func:`_state_into`, so the two give the same numbers.
+
+The step is passed as arrays: ``ev = [t_td, t_lo, x0]`` [s, s, m], ``apex = [height,
+speed]``, ``lo`` the liftoff state ``[x, y, vx, vy]``, ``st, S, A`` the stance nodes (times
+from touchdown [s], world-frame states ``(n, 4)``, accelerations ``(n, 2)`` from
+:func:`node_accels`) and ``phys = [foot_x, k, l0, d, rdot_td, m, g]``.
 """
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
-from numba import njit
+
+from runlab._jit import jit
+from runlab.slip.model import flight, leg_length_force, stance_accel
 
 
-@njit(cache=True, nogil=True)
-def _accel(x, y, vx, vy, fx, k, l0, d, rdot_td, m, g):
-    rx, ry = x - fx, y
-    r = math.sqrt(rx * rx + ry * ry)
-    rdot = (rx * vx + ry * vy) / r
-    f = -k * (r - l0) - d * (rdot - rdot_td)
-    return rx * f / (m * r), ry * f / (m * r) - g
+@jit
+def hermite5(s: float, h: float, p0: float, v0: float, a0: float, p1: float, v1: float,
+             a1: float) -> tuple[float, float]:  # fmt: skip
+    """Quintic Hermite interpolation on an interval of length ``h``.
 
-
-@njit(cache=True, nogil=True)
-def com_state_at(t, ev, apex, lo, st, S, A, phys):
-    """``(pos, vel, acc)`` at step time ``t``.
-
-    ``ev = [t_td, t_lo, x0]``, ``apex = [height, speed]``, ``lo`` the liftoff state,
-    ``st, S, A`` the stance nodes (times, states, accelerations),
-    ``phys = [foot_x, k, l0, d, rdot_td, m, g]``.
+    The quintic with value ``p``, first derivative ``v`` and second derivative ``a`` given
+    at both ends (``p0, v0, a0`` at the start, ``p1, v1, a1`` at the end), evaluated at the
+    fraction ``s`` in [0, 1] of the interval. Returns its value and first derivative there.
     """
-    g = phys[6]
-    pos, vel, acc = np.empty(2), np.empty(2), np.empty(2)
-    if t < ev[0]:
-        pos[0], pos[1] = ev[2] + apex[1] * t, apex[0] - 0.5 * g * t * t
-        vel[0], vel[1] = apex[1], -g * t
-        acc[0], acc[1] = 0.0, -g
-        return pos, vel, acc
-    if t > ev[1]:
-        u = t - ev[1]
-        pos[0], pos[1] = lo[0] + lo[2] * u, lo[1] + lo[3] * u - 0.5 * g * u * u
-        vel[0], vel[1] = lo[2], lo[3] - g * u
-        acc[0], acc[1] = 0.0, -g
-        return pos, vel, acc
-    tt = min(max(t - ev[0], 0.0), st[-1])
-    n = st.size
-    i = np.searchsorted(st, tt, side="right") - 1
-    i = min(max(i, 0), n - 2)
-    h = st[i + 1] - st[i]
-    s = (tt - st[i]) / h
     s2, s3 = s * s, s * s * s
     s4, s5 = s3 * s, s3 * s2
     H0 = 1 - 10 * s3 + 15 * s4 - 6 * s5
@@ -63,11 +43,69 @@ def com_state_at(t, ev, apex, lo, st, S, A, phys):
     D3 = 30 * s2 - 60 * s3 + 30 * s4
     D4 = -12 * s2 + 28 * s3 - 15 * s4
     D5 = 1.5 * s2 - 4 * s3 + 2.5 * s4
+    pos = H0 * p0 + h * H1 * v0 + h * h * H2 * a0 + H3 * p1 + h * H4 * v1 + h * h * H5 * a1
+    vel = D0 * p0 / h + D1 * v0 + h * D2 * a0 + D3 * p1 / h + D4 * v1 + h * D5 * a1
+    return pos, vel
+
+
+@jit
+def node_accels(S: np.ndarray, phys: np.ndarray) -> np.ndarray:
+    """Stance accelerations ``(n, 2)`` [m/s^2] of the world-frame stance states ``S``."""
+    out = np.empty((S.shape[0], 2))
+    for i in range(S.shape[0]):
+        out[i, 0], out[i, 1] = stance_accel(S[i, 0] - phys[0], S[i, 1], S[i, 2], S[i, 3],
+                                            phys[5], phys[1], phys[2], phys[6], phys[3],
+                                            phys[4])  # fmt: skip
+    return out
+
+
+@jit
+def _stance_into(tt, st, S, A, phys, pos, vel, acc):
+    """Stance part of :func:`_state_into`, at time ``tt`` [s] from touchdown."""
+    tt = min(max(tt, 0.0), st[-1])
+    i = np.searchsorted(st, tt, side="right") - 1
+    i = min(max(i, 0), st.size - 2)
+    h = st[i + 1] - st[i]
+    s = (tt - st[i]) / h
     for c in range(2):
-        p0, v0, a0 = S[i, c], S[i, 2 + c], A[i, c]
-        p1, v1, a1 = S[i + 1, c], S[i + 1, 2 + c], A[i + 1, c]
-        pos[c] = H0 * p0 + h * H1 * v0 + h * h * H2 * a0 + H3 * p1 + h * H4 * v1 + h * h * H5 * a1
-        vel[c] = D0 * p0 / h + D1 * v0 + h * D2 * a0 + D3 * p1 / h + D4 * v1 + h * D5 * a1
-    acc[0], acc[1] = _accel(pos[0], pos[1], vel[0], vel[1], phys[0], phys[1], phys[2],
-                            phys[3], phys[4], phys[5], g)  # fmt: skip
+        pos[c], vel[c] = hermite5(s, h, S[i, c], S[i, 2 + c], A[i, c], S[i + 1, c],
+                                  S[i + 1, 2 + c], A[i + 1, c])  # fmt: skip
+    rx, ry = pos[0] - phys[0], pos[1]
+    r, f = leg_length_force(rx, ry, vel[0], vel[1], phys[1], phys[2], phys[3], phys[4])
+    # x F / (m r) rather than stance_accel's (F / (m r)) x: the biped controller's reference
+    # accelerations have always had this rounding, and its runs move by up to 1e-7 if not.
+    acc[0], acc[1] = rx * f / (phys[5] * r), ry * f / (phys[5] * r) - phys[6]
+
+
+@jit
+def _state_into(t, ev, apex, lo, st, S, A, phys, pos, vel, acc):
+    """Write the COM ``pos, vel, acc`` at step time ``t`` [s] into the given (2,) arrays."""
+    g = phys[6]
+    if t < ev[0]:
+        # From the apex; its vertical speed as -0.0 keeps vy = -g t signed at t = 0.
+        x, y, vx, vy = flight(ev[2], apex[0], apex[1], -0.0, g, t)
+    elif t > ev[1]:
+        x, y, vx, vy = flight(lo[0], lo[1], lo[2], lo[3], g, t - ev[1])
+    else:
+        _stance_into(t - ev[0], st, S, A, phys, pos, vel, acc)
+        return
+    pos[0], pos[1], vel[0], vel[1] = x, y, vx, vy
+    acc[0], acc[1] = 0.0, -g
+
+
+@jit
+def com_state_at(t, ev, apex, lo, st, S, A, phys):
+    """``(pos, vel, acc)`` of the COM at step time ``t`` [s], each of shape (2,)."""
+    pos, vel, acc = np.empty(2), np.empty(2), np.empty(2)
+    _state_into(t, ev, apex, lo, st, S, A, phys, pos, vel, acc)
+    return pos, vel, acc
+
+
+@jit
+def com_states(ts, ev, apex, lo, st, S, A, phys):
+    """:func:`com_state_at` at each of the times ``ts`` (n,); arrays of shape (n, 2)."""
+    n = ts.size
+    pos, vel, acc = np.empty((n, 2)), np.empty((n, 2)), np.empty((n, 2))
+    for j in range(n):
+        _state_into(ts[j], ev, apex, lo, st, S, A, phys, pos[j], vel[j], acc[j])
     return pos, vel, acc

@@ -9,6 +9,9 @@ dynamics in foot-centred Cartesian coordinates ``s = [x, y, vx, vy]``:
 began (Eq. 4), is located by an Illinois root search on the step length of a single
 Dormand-Prince step from the last accepted state, so the event time carries the full
 accuracy of the integrator rather than that of an interpolant.
+
+The formulas themselves (leg force, stance acceleration, flights) are those of
+:mod:`runlab.slip.model`; this module holds the integrator and the apex-to-apex map.
 """
 
 from __future__ import annotations
@@ -16,9 +19,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from runlab._jit import jit
 from runlab.hybrid import bracket_update, trial_point
+from runlab.slip.model import (
+    apex_to_touchdown,
+    leg_kinematics,
+    leg_length_force,
+    liftoff_to_apex,
+    stance_accel,
+)
 
 # Status codes returned by the compiled core; mapped to reasons in return_map.py.
 OK = 0
@@ -52,29 +62,20 @@ E1, E3, E4, E5, E6, E7 = (
 )
 
 
-@njit(cache=True)
-def leg_force(s, k, l0, d, rdot_td):
-    """Leg force F of Eq. (1) with shifted damping [N]; positive pushes the COM away."""
-    r = math.sqrt(s[0] * s[0] + s[1] * s[1])
-    rdot = (s[0] * s[2] + s[1] * s[3]) / r
-    return -k * (r - l0) - d * (rdot - rdot_td)
+@jit
+def _force(s, k, l0, d, rdot_td):
+    """Leg force F of Eq. (1) at the state ``s = [x, y, vx, vy]`` [N] (the liftoff event)."""
+    return leg_length_force(s[0], s[1], s[2], s[3], k, l0, d, rdot_td)[1]
 
 
-@njit(cache=True)
+@jit
 def rhs(s, out, m, k, l0, g, d, rdot_td):
     """Stance vector field ``out = ds/dt`` (foot at the origin)."""
-    x, y, vx, vy = s[0], s[1], s[2], s[3]
-    r = math.sqrt(x * x + y * y)
-    rdot = (x * vx + y * vy) / r
-    f = -k * (r - l0) - d * (rdot - rdot_td)
-    a = f / (m * r)
-    out[0] = vx
-    out[1] = vy
-    out[2] = a * x
-    out[3] = a * y - g
+    ax, ay = stance_accel(s[0], s[1], s[2], s[3], m, k, l0, g, d, rdot_td)
+    out[0], out[1], out[2], out[3] = s[2], s[3], ax, ay
 
 
-@njit(cache=True)
+@jit
 def _dp_step(s, h, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol):
     """One Dormand-Prince step from ``s`` (with ``K[0] = f(s)``); returns the error norm."""
     for i in range(4):
@@ -114,7 +115,7 @@ def _dp_step(s, h, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol):
     return math.sqrt(err / 4.0)
 
 
-@njit(cache=True)
+@jit
 def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
     """Integrate one stance phase from touchdown to liftoff.
 
@@ -149,7 +150,7 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
         Number of accepted steps.
     """
     s = s0.copy()
-    rdot_td = (s[0] * s[2] + s[1] * s[3]) / math.sqrt(s[0] * s[0] + s[1] * s[1])
+    r0, rdot_td = leg_kinematics(s[0], s[1], s[2], s[3])
     K = np.empty((7, 4))
     tmp = np.empty(4)
     ynew = np.empty(4)
@@ -162,7 +163,6 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
         buf[0, 1:] = s
         n = 1
     # A leg that touches down must start pushing: dF/dt > 0 at F = 0.
-    r0 = math.sqrt(s[0] * s[0] + s[1] * s[1])
     v2 = s[2] * s[2] + s[3] * s[3]
     rddot0 = (v2 - rdot_td * rdot_td) / r0 - g * s[1] / r0
     dF0 = -k * rdot_td - d * rddot0
@@ -183,7 +183,7 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
         if err > 1.0:
             h *= max(0.2, 0.9 * err ** -0.2)
             continue
-        f_new = leg_force(ynew, k, l0, d, rdot_td)
+        f_new = _force(ynew, k, l0, d, rdot_td)
         if not math.isfinite(f_new):
             return NONFINITE, t + h, ynew.copy(), n, nsteps
         if f_new <= 0.0:
@@ -198,7 +198,7 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
             for _ in range(100):
                 hm = trial_point(lo, hi, flo, fhi)
                 _dp_step(s, hm, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol)
-                fm = leg_force(ynew, k, l0, d, rdot_td)
+                fm = _force(ynew, k, l0, d, rdot_td)
                 lo, hi, flo, fhi, side = bracket_update(lo, hi, flo, fhi, side, hm, fm)
                 if hi - lo <= 1e-15 * (1.0 + t) or fm == 0.0:
                     break
@@ -232,7 +232,7 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
 NO_APEX = 7
 
 
-@njit(cache=True)
+@jit
 def apex_map(m, k, l0, g, y0, v0, d, a, tmax, rtol, atol, hmax):
     """Apex-to-apex return map on raw floats (ballistic flights + compiled stance).
 
@@ -246,20 +246,14 @@ def apex_map(m, k, l0, g, y0, v0, d, a, tmax, rtol, atol, hmax):
     t_td, t_st, t_up : float
         Descent, stance and ascent durations [s].
     """
-    y_td = l0 * math.sin(a)
-    drop = max(y0 - y_td, 0.0)
-    t_td = math.sqrt(2.0 * drop / g)
+    t_td, x_td, y_td, vx_td, vy_td = apex_to_touchdown(l0, g, y0, v0, a)
     s0 = np.empty(4)
-    s0[0] = -l0 * math.cos(a)
-    s0[1] = y_td
-    s0[2] = v0
-    s0[3] = -math.sqrt(2.0 * g * drop)
+    s0[0], s0[1], s0[2], s0[3] = x_td, y_td, vx_td, vy_td
     buf = np.empty((1, 5))
     status, t_st, s, _, _ = integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, False)
     if status != OK:
         return status, math.nan, math.nan, t_td, t_st, math.nan
-    vy = s[3]
-    if not (vy > 0.0):
+    if not (s[3] > 0.0):
         return NO_APEX, math.nan, math.nan, t_td, t_st, math.nan
-    t_up = vy / g
-    return OK, s[1] + vy * vy / (2.0 * g), s[2], t_td, t_st, t_up
+    t_up, y1, v1 = liftoff_to_apex(s[1], s[2], s[3], g)
+    return OK, y1, v1, t_td, t_st, t_up

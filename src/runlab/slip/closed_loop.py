@@ -6,14 +6,16 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from runlab.errors import InvalidParameter, StepFailure
+from runlab.hybrid.failure import Failure, HasFailure
 from runlab.slip.deadbeat import DeadbeatCommand, deadbeat_step
+from runlab.slip.model import flight
 from runlab.slip.options import DEFAULT_OPTIONS, StanceOptions
 from runlab.slip.params import ApexState, SlipParams
 from runlab.slip.return_map import SlipStep, simulate_step
 
 
 @dataclass
-class SlipRun:
+class SlipRun(HasFailure):
     """Result of :func:`run_deadbeat`.
 
     Attributes
@@ -27,9 +29,14 @@ class SlipRun:
         Command applied at each step.
     steps : list of SlipStep
         Dense trajectories of the completed steps (world frame, continuous in x and t).
-    failure : str or None
-        Failure reason that ended the run early, if any.
-    failure_message : str or None
+    step_start_times : list of float
+        Time of each completed step's starting apex, from the run start [s].
+    failure : Failure or None
+        Why the run ended early, if it did (``fell`` is then True): the
+        :class:`~runlab.errors.StepFailure`'s reason and message (``str(err)``), its time
+        measured from the run start [s] (for an unreachable target, the time of the apex
+        where no command was found), and its state (for a failed stance, ``[x, y, vx, vy]``
+        relative to the foot [m, m/s]; else None).
     """
 
     params: SlipParams
@@ -38,8 +45,7 @@ class SlipRun:
     commands: list[DeadbeatCommand] = field(default_factory=list)
     steps: list[SlipStep] = field(default_factory=list)
     step_start_times: list[float] = field(default_factory=list)
-    failure: str | None = None
-    failure_message: str | None = None
+    failure: Failure | None = None
 
     @property
     def steps_completed(self) -> int:
@@ -65,8 +71,8 @@ class SlipRun:
             },
             "steps_requested": len(self.targets),
             "steps_completed": self.steps_completed,
-            "failure_reason": self.failure,
-            "failure_message": self.failure_message,
+            "failure_reason": None if self.failure is None else self.failure.reason,
+            "failure_message": None if self.failure is None else self.failure.message,
             "apex_height_m": [a.height for a in self.apexes],
             "apex_speed_m_per_s": [a.speed for a in self.apexes],
             "target_height_m": [t.height for t in self.targets],
@@ -114,7 +120,8 @@ def run_deadbeat(
     Returns
     -------
     SlipRun
-        A failure ends the run early with its reason; it never raises ``StepFailure``.
+        A failure ends the run early with its :class:`~runlab.hybrid.failure.Failure`
+        record; it never raises ``StepFailure``.
     """
     if len(targets) == 0:
         raise InvalidParameter("targets", "[]", "a non-empty sequence of ApexState")
@@ -126,14 +133,15 @@ def run_deadbeat(
             cmd = deadbeat_step(p, apex, target, strict=strict, guess=guess, options=options)
             step = simulate_step(p, apex, cmd.damping, cmd.touchdown_angle, x0=x, options=options)
         except StepFailure as err:
-            run.failure, run.failure_message = err.reason, str(err)
+            # The error's time is from the step's apex (none for an unreachable target).
+            run.failure = Failure.from_error(err, time=t + (0.0 if err.time is None else err.time))
             break
         run.commands.append(cmd)
         run.steps.append(step)
         run.step_start_times.append(t)
         apex = step.next_apex
         run.apexes.append(apex)
-        x = float(step.liftoff_state[0] + step.liftoff_state[2] * (step.t_apex - step.t_liftoff))
+        x = flight(*step.liftoff_state, p.gravity, step.t_apex - step.t_liftoff)[0]
         t += step.t_apex
         guess = (cmd.damping, cmd.touchdown_angle)
         if progress is not None:

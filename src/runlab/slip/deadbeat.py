@@ -83,12 +83,6 @@ class _Problem:
         """Touchdown angle from the solver variable (mirrored for backward running)."""
         return u1 if self.sign > 0 else math.pi - u1
 
-    def in_bounds(self, u: np.ndarray) -> bool:
-        return (
-            ZETA_BOUNDS[0] <= u[0] <= ZETA_BOUNDS[1]
-            and self.a_bounds[0] <= u[1] <= self.a_bounds[1]
-        )
-
     def clip(self, u: np.ndarray) -> np.ndarray:
         return np.array(
             [np.clip(u[0], *ZETA_BOUNDS), np.clip(u[1], *self.a_bounds)], dtype=float

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from runlab.parameters import param, validate
+from runlab.parameters import bool_param, param, validate
 
 
 @dataclass(frozen=True)
@@ -30,7 +30,9 @@ class StanceOptions:
     atol: float = param(1e-12, unit="-", lo=1e-16, hi=1e-3)
     max_step_scale: float = param(0.05, unit="-", lo=0.0, hi=1.0, lo_open=True)
     max_stance_scale: float = param(50.0, unit="-", lo=1.0)
-    allow_reversal: bool = False
+    allow_reversal: bool = bool_param(
+        False, doc="let the forward speed change sign over a step (else speed_reversal)"
+    )
 
     def __post_init__(self) -> None:
         validate(self)

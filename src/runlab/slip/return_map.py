@@ -14,11 +14,12 @@ from functools import cached_property
 import numpy as np
 
 from runlab.errors import InvalidParameter, StepFailure
-from runlab.slip import _dense, _stance
+from runlab.slip import _dense, _stance, model
 from runlab.slip.model import (
     SPEED_ZERO_TOL,
     check_touchdown_angle,
     fall_to_touchdown,
+    liftoff_to_apex,
     travel_direction,
 )
 from runlab.slip.options import DEFAULT_OPTIONS, StanceOptions
@@ -114,33 +115,6 @@ def return_map(
     return ApexState(height=y1, speed=v1)
 
 
-# Quintic Hermite basis on [0, 1] (position, velocity, acceleration at both ends).
-def _hermite5(tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    t2, t3 = tau * tau, tau**3
-    t4, t5 = t3 * tau, t3 * t2
-    H = np.stack(
-        [
-            1 - 10 * t3 + 15 * t4 - 6 * t5,
-            tau - 6 * t3 + 8 * t4 - 3 * t5,
-            0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5,
-            10 * t3 - 15 * t4 + 6 * t5,
-            -4 * t3 + 7 * t4 - 3 * t5,
-            0.5 * t3 - t4 + 0.5 * t5,
-        ]
-    )
-    dH = np.stack(
-        [
-            -30 * t2 + 60 * t3 - 30 * t4,
-            1 - 18 * t2 + 32 * t3 - 15 * t4,
-            tau - 4.5 * t2 + 6 * t3 - 2.5 * t4,
-            30 * t2 - 60 * t3 + 30 * t4,
-            -12 * t2 + 28 * t3 - 15 * t4,
-            1.5 * t2 - 4 * t3 + 2.5 * t4,
-        ]
-    )
-    return H, dH
-
-
 @dataclass(frozen=True)
 class SlipStep:
     """One simulated apex-to-apex step of the extended SLIP, in world coordinates.
@@ -189,25 +163,16 @@ class SlipStep:
         """Stance time [s]."""
         return self.t_liftoff - self.t_touchdown
 
-    def _stance_accel(self, s: np.ndarray) -> np.ndarray:
-        p = self.params
-        rel = s[..., :2] - np.array([self.foot_x, 0.0])
-        r = np.linalg.norm(rel, axis=-1)
-        rdot = np.einsum("...i,...i->...", rel, s[..., 2:]) / r
-        f = -p.stiffness * (r - p.rest_length) - self.damping * (rdot - self.rdot_td)
-        acc = rel * (f / (p.mass * r))[..., None]
-        acc[..., 1] -= p.gravity
-        return acc
-
     def leg_force(self, t: np.ndarray | float) -> np.ndarray:
-        """Leg force F(t) of Eq. (1) [N]; zero in flight."""
+        """Leg force F(t) of Eq. (1) [N] at times ``t`` in ``[0, t_apex]``; zero in flight.
+
+        Evaluated at the dense COM state of :meth:`com_state` and, like the liftoff event,
+        clipped at zero (the leg cannot pull).
+        """
         t = np.asarray(t, dtype=float)
         pos, vel, _ = self.com_state(t)
-        rel = pos - np.array([self.foot_x, 0.0])
-        r = np.linalg.norm(rel, axis=-1)
-        rdot = np.einsum("...i,...i->...", rel, vel) / r
-        p = self.params
-        f = -p.stiffness * (r - p.rest_length) - self.damping * (rdot - self.rdot_td)
+        rel = np.concatenate([pos - np.array([self.foot_x, 0.0]), vel], axis=-1)
+        f = model.leg_force(self.params, rel, self.damping, self.rdot_td)
         in_stance = (t >= self.t_touchdown) & (t <= self.t_liftoff)
         return np.where(in_stance, np.maximum(f, 0.0), 0.0)
 
@@ -217,6 +182,7 @@ class SlipStep:
         Flight is exact (ballistic). Stance interpolates the integrator's steps with
         quintic Hermite polynomials (position, velocity and acceleration at both ends),
         and the acceleration is re-evaluated from Eq. (1) at the interpolated state.
+        The numbers are those of :meth:`com_state_at` (one compiled implementation).
 
         Returns
         -------
@@ -226,65 +192,27 @@ class SlipStep:
         t = np.asarray(t, dtype=float)
         if np.any(~np.isfinite(t)) or np.any(t < -1e-12) or np.any(t > self.t_apex + 1e-12):
             raise InvalidParameter("t", "outside [0, t_apex]", f"in [0, {self.t_apex:.6g}] [s]")
-        g = self.params.gravity
+        pos, vel, acc = _dense.com_states(np.ascontiguousarray(t.reshape(-1)),
+                                          *self._dense_args)  # fmt: skip
         shape = (*t.shape, 2)
-        pos, vel, acc = np.empty(shape), np.empty(shape), np.empty(shape)
-        ts = np.atleast_1d(t)
-        P, V, A = pos.reshape(-1, 2), vel.reshape(-1, 2), acc.reshape(-1, 2)
-
-        descent = ts < self.t_touchdown
-        td = ts[descent]
-        P[descent, 0] = self.x0 + self.apex.speed * td
-        P[descent, 1] = self.apex.height - 0.5 * g * td**2
-        V[descent, 0] = self.apex.speed
-        V[descent, 1] = -g * td
-        ascent = ts > self.t_liftoff
-        tu = ts[ascent] - self.t_liftoff
-        lo = self.liftoff_state
-        P[ascent, 0] = lo[0] + lo[2] * tu
-        P[ascent, 1] = lo[1] + lo[3] * tu - 0.5 * g * tu**2
-        V[ascent, 0] = lo[2]
-        V[ascent, 1] = lo[3] - g * tu
-        flight = descent | ascent
-        A[flight] = (0.0, -g)
-
-        stance = ~flight
-        if np.any(stance):
-            tt = np.clip(ts[stance] - self.t_touchdown, 0.0, self.stance_t[-1])
-            S = self.stance_states
-            Acc = self._stance_accel(S)
-            i = np.clip(np.searchsorted(self.stance_t, tt, side="right") - 1, 0, len(S) - 2)
-            h = (self.stance_t[i + 1] - self.stance_t[i])[:, None]
-            tau = (tt - self.stance_t[i]) / h[:, 0]
-            H, dH = _hermite5(tau)
-            p0, v0, a0 = S[i, :2], S[i, 2:], Acc[i]
-            p1, v1, a1 = S[i + 1, :2], S[i + 1, 2:], Acc[i + 1]
-            pi_ = (
-                H[0][:, None] * p0 + h * H[1][:, None] * v0 + h**2 * H[2][:, None] * a0
-                + H[3][:, None] * p1 + h * H[4][:, None] * v1 + h**2 * H[5][:, None] * a1
-            )  # fmt: skip
-            vi = (
-                dH[0][:, None] * p0 / h + dH[1][:, None] * v0 + h * dH[2][:, None] * a0
-                + dH[3][:, None] * p1 / h + dH[4][:, None] * v1 + h * dH[5][:, None] * a1
-            )  # fmt: skip
-            P[stance] = pi_
-            V[stance] = vi
-            A[stance] = self._stance_accel(np.concatenate([pi_, vi], axis=1))
-        return pos, vel, acc
+        return pos.reshape(shape), vel.reshape(shape), acc.reshape(shape)
 
     @cached_property
     def _dense_args(self) -> tuple:
+        """The step as the arrays of :mod:`runlab.slip._dense`."""
         p = self.params
+        states = np.ascontiguousarray(self.stance_states, dtype=float)
+        phys = np.array([self.foot_x, p.stiffness, p.rest_length, self.damping, self.rdot_td,
+                         p.mass, p.gravity])  # fmt: skip
         return (
             np.array([self.t_touchdown, self.t_liftoff, self.x0]),
             np.array([self.apex.height, self.apex.speed]),
             np.asarray(self.liftoff_state, dtype=float),
             np.ascontiguousarray(self.stance_t, dtype=float),
-            np.ascontiguousarray(self.stance_states, dtype=float),
-            np.ascontiguousarray(self._stance_accel(self.stance_states)),
-            np.array([self.foot_x, p.stiffness, p.rest_length, self.damping, self.rdot_td,
-                      p.mass, p.gravity]),
-        )  # fmt: skip
+            states,
+            _dense.node_accels(states, phys),
+            phys,
+        )
 
     def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`com_state` at one time, compiled and without input checks (hot path).
@@ -359,8 +287,8 @@ def simulate_step(
     if not (s_lo[3] > 0.0):
         reason, msg = REASONS[_stance.NO_APEX]
         raise StepFailure(reason, msg, time=t_td + t_st, state=s_lo)
-    t_up = s_lo[3] / p.gravity
-    next_apex = ApexState(height=s_lo[1] + s_lo[3] ** 2 / (2 * p.gravity), speed=s_lo[2])
+    t_up, y1, v1 = liftoff_to_apex(s_lo[1], s_lo[2], s_lo[3], p.gravity)
+    next_apex = ApexState(height=y1, speed=v1)
     _check_reversal(apex, next_apex.speed, options, t_td + t_st + t_up)
 
     foot_x = x0 + apex.speed * t_td - s_td[0]

@@ -8,22 +8,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 
-from runlab.biped.model import LEG_JOINTS, TH, X, Y
+from runlab.biped.model import TH, X, Y
 
 
 def _bodies(robot, q):
     hip = q[[X, Y]]
     th = q[TH]
-    dl = robot.params.link_length
     top = hip + robot.params.trunk_com_offset * 2 * np.array([-np.sin(th), np.cos(th)])
-    legs = []
-    for ia, ib in LEG_JOINTS:
-        ea = np.array([np.cos(th + q[ia]), np.sin(th + q[ia])])
-        eb = np.array([np.cos(th + q[ib]), np.sin(th + q[ib])])
-        ka, kb = hip + dl * ea, hip + dl * eb
-        foot = ka + dl * eb
-        legs.append(np.array([hip, ka, foot, kb, hip]))
-    return hip, top, legs
+    return hip, top, robot.leg_points(q)
 
 
 def animate_biped(run, path: str | Path, fps: int = 30, max_frames: int = 600) -> Path:
@@ -39,8 +31,7 @@ def animate_biped(run, path: str | Path, fps: int = 30, max_frames: int = 600) -
     (com,) = ax.plot([], [], "ko", ms=5, label="COM")
     (ref,) = ax.plot([], [], "x", color="tab:orange", ms=8, label="SLIP reference")
     ax.legend(loc="upper right", fontsize=8)
-    ctrl = run.controller
-    ref_t = np.array([c[0] for c in ctrl.com_ref_log]) if ctrl.com_ref_log else np.array([])
+    ref_t, ref_xy = r.control_t, r.control_ref
 
     def frame(j):
         q = r.q[j]
@@ -52,7 +43,7 @@ def animate_biped(run, path: str | Path, fps: int = 30, max_frames: int = 600) -
         com.set_data([c[0]], [c[1]])
         if ref_t.size:
             i = min(np.searchsorted(ref_t, r.t[j]), ref_t.size - 1)
-            ref.set_data([ctrl.com_ref_log[i][1]], [ctrl.com_ref_log[i][2]])
+            ref.set_data([ref_xy[i, 0]], [ref_xy[i, 1]])
         ax.set_xlim(hip[0] - 1.2, hip[0] + 1.2)
         ax.set_ylim(-0.05, 1.4)
         ax.set_title(f"t = {r.t[j]:.2f} s")

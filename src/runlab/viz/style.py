@@ -9,7 +9,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-RAD2DEG = 57.29577951308232  # degrees appear only in plots and at the CLI
+from runlab.units import RAD2DEG  # noqa: F401  (degrees appear only in plots and at the CLI)
 
 
 def save(fig: plt.Figure, path: str | Path, dpi: int = 120) -> Path:

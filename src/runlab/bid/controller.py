@@ -1,0 +1,547 @@
+"""The BID controller: the state machine of Sec. III-A around the preview planner.
+
+Englsberger et al. run the controller at a fixed sampling time. Its state machine switches
+
+- from flight to stance when the CoM is below the touchdown height ``z_TD`` with a negative
+  vertical velocity (the *guard*; ``z_TD`` is Eq. 7's, or ``z_floor + dz_TD,des`` read
+  literally): the stance plan is made from the touchdown state (Secs. III-C, III-D) and the
+  foot is put on the floor at its target, the plan's mean CMP (Eq. 22, Sec. III-E);
+- from stance to flight when the stance timer ``t_s`` reaches ``T_s``.
+
+In flight it re-plans both previewed stances from the measured CoM state at every tick (the
+state feedback of Sec. III-F) and moves the swing feet toward the foot targets
+(:mod:`runlab.bid.swing`). In stance it commands the leg force of Eq. (28) with (1),
+``F_leg,des(t_s) = m (acc_plan(t_s) + [0, 0, g])``, a function of ``t_s`` only.
+
+The controller never integrates the plant. A simulator (``runlab.bid.simulate``, or the
+user's own) integrates the CoM, locates the guard crossing and calls :meth:`~BIDController.
+touchdown`, samples :meth:`~BIDController.leg_force` inside its stance integration and
+reports the stance time it integrated with :meth:`~BIDController.advance`; a point-foot
+plant then applies Eq. (29) to the commanded force.
+
+The compiled kernels (``controller_*``, :func:`guard_height`, :func:`stance_force`) work on
+two flat arrays, so that compiled loops call them too: the controller state ``cs`` (layout
+``CS_*``) and the parameters ``cp`` (layout ``CP_*``, :func:`controller_params`).
+:class:`BIDController` wraps them for a Python loop.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from runlab._jit import jit
+from runlab.bid.flight import touchdown_height
+from runlab.bid.params import BIDParams
+from runlab.bid.planner import (
+    PV_DT_TD1,
+    PV_FOOT1,
+    PV_FOOT2,
+    PV_PX1,
+    PV_PY1,
+    PV_PZ1,
+    PV_SIZE,
+    PV_T_TD2,
+    STATUS_MESSAGES,
+    STATUS_REASONS,
+    TOUCHDOWN_BELOW_FLOOR,
+    Preview,
+    preview_kernel,
+)
+from runlab.bid.poly import poly
+from runlab.bid.steering import JoystickProfile, sample_joystick
+from runlab.bid.swing import swing_reference
+from runlab.bid.vertical import InfeasiblePlan
+from runlab.errors import InvalidParameter
+
+FLIGHT = 0
+STANCE = 1
+
+# Layout of the controller state ``cs`` (floats; legs: 0 left, 1 right).
+CS_PHASE = 0  # FLIGHT or STANCE
+CS_LEG = 1  # stance leg in stance, next stance leg in flight
+CS_TS = 2  # stance timer t_s [s]
+CS_T_TD = 3  # time of the last touchdown [s]
+CS_Z_GUARD = 4  # touchdown height of the last guard evaluation [m]
+CS_TICK = 5  # 7: last control tick: t, nominal x, y, joystick xdot, ydot, heading, yaw rate
+CS_FOOT = 12  # 3: stance foot [m]
+CS_PLAN = 15  # 17: stance plan pz (5), px (6), py (6), ascending powers of t_s
+CS_LIFTOFF = 32  # 2 x 2: lift-off point (x, y) of each foot [m]
+CS_T_LIFTOFF = 36  # 2: lift-off time of each foot [s]
+CS_TARGET = 38  # 2 x 2: foot target (x, y) of each leg [m]
+CS_T_ARRIVE = 42  # 2: previewed touchdown time of each leg [s]
+CS_FEET = 44  # 2 x 3: foot positions [m] (swing references; the stance foot on the floor)
+CS_PV = 50  # PV_SIZE: the latest preview (runlab.bid.planner layout)
+CS_SIZE = CS_PV + PV_SIZE
+
+# Layout of the controller parameters ``cp``.
+CP_M = 0
+CP_G = 1
+CP_T_S = 2
+CP_Z_FLOOR = 3
+CP_DZ_APEX = 4
+CP_DZ_TD = 5
+CP_D_MIN = 6
+CP_SWAY = 7
+CP_N_CMP = 8
+CP_GUARD_DESIRED = 9
+CP_SIZE = 10
+
+GUARDS = ("predicted", "desired")
+
+
+def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.ndarray:
+    """The parameter vector ``cp`` of the compiled kernels (layout ``CP_*``)."""
+    if touchdown_guard not in GUARDS:
+        raise InvalidParameter("touchdown_guard", touchdown_guard, "'predicted' or 'desired'")
+    cp = np.zeros(CP_SIZE)
+    cp[CP_M] = p.m
+    cp[CP_G] = p.g
+    cp[CP_T_S] = p.T_s
+    cp[CP_Z_FLOOR] = p.z_floor
+    cp[CP_DZ_APEX] = p.dz_apex
+    cp[CP_DZ_TD] = p.dz_TD
+    cp[CP_D_MIN] = p.d_apex_TD_min
+    cp[CP_SWAY] = p.dx_com_TD
+    cp[CP_N_CMP] = p.n_cmp
+    cp[CP_GUARD_DESIRED] = touchdown_guard == "desired"
+    return cp
+
+
+# ------------------------------------------------------------------ compiled kernels
+@jit
+def desired_leg_force(ts: float, plan: np.ndarray, m: float, g: float):
+    """Desired leg force ``F_leg,des(t_s)`` [N] of a stance plan, Eq. (28) with Eq. (1).
+
+    ``m (acc_plan(t_s) + [0, 0, g])`` with ``plan`` = ``pz`` (5), ``px`` (6), ``py`` (6) in
+    ascending powers of the stance time ``ts`` [s]; ``m`` [kg], ``g`` [m/s^2].
+    """
+    ax = poly(plan[5:11], ts, 2)
+    ay = poly(plan[11:17], ts, 2)
+    az = poly(plan[0:5], ts, 2)
+    return m * ax, m * ay, m * (az + g)
+
+
+@jit
+def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float):
+    """The commanded leg force [N] at stance time ``ts`` [s] of the current plan, Eq. (28)."""
+    return desired_leg_force(ts, cs[CS_PLAN : CS_PLAN + 17], cp[CP_M], cp[CP_G])
+
+
+@jit
+def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
+    side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
+    return preview_kernel(
+        s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nom_x, nom_y, vx, vy, phi, yaw, side,
+        cp[CP_T_S], cp[CP_G], cp[CP_Z_FLOOR], cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN],
+        cp[CP_SWAY], int(cp[CP_N_CMP]), cs[CS_PV : CS_PV + PV_SIZE],
+    )  # fmt: skip
+
+
+@jit
+def _set_target(cs, leg, x, y):
+    cs[CS_TARGET + 2 * leg] = x
+    cs[CS_TARGET + 2 * leg + 1] = y
+
+
+@jit
+def _swing(cs, leg, t, z_floor):
+    i = 2 * leg
+    swing_reference(cs[CS_LIFTOFF + i : CS_LIFTOFF + i + 2], cs[CS_T_LIFTOFF + leg],
+                    cs[CS_TARGET + i : CS_TARGET + i + 2], cs[CS_T_ARRIVE + leg], t, z_floor,
+                    cs[CS_FEET + 3 * leg : CS_FEET + 3 * leg + 3])  # fmt: skip
+
+
+@jit
+def controller_start(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, leg: int) -> None:
+    """Reset ``cs`` to flight at time ``t`` [s], CoM state ``s`` (6,), next stance ``leg``.
+
+    Both feet rest on the floor under the CoM, lifted off at ``t``.
+    """
+    cs[:] = 0.0
+    cs[CS_LEG] = leg
+    cs[CS_TICK] = t
+    for i in range(2):
+        cs[CS_LIFTOFF + 2 * i] = s[0]
+        cs[CS_LIFTOFF + 2 * i + 1] = s[1]
+        cs[CS_T_LIFTOFF + i] = t
+        _set_target(cs, i, s[0], s[1])
+        cs[CS_T_ARRIVE + i] = t
+        cs[CS_FEET + 3 * i] = s[0]
+        cs[CS_FEET + 3 * i + 1] = s[1]
+        cs[CS_FEET + 3 * i + 2] = cp[CP_Z_FLOOR]
+
+
+@jit
+def controller_tick(
+    cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, nom_x: float, nom_y: float,
+    vx: float, vy: float, phi: float, yaw: float,
+) -> int:  # fmt: skip
+    """The controller at a control tick ``t`` [s] with the measured CoM state ``s`` (6,).
+
+    ``nom_x``, ``nom_y`` [m] and ``phi`` [rad] are the joystick's nominal CoM and heading at
+    ``t``, ``(vx, vy, yaw)`` [m/s, m/s, rad/s] its input (held until the next tick). In flight:
+    re-plan (Sec. III-F), update both foot targets and swing references. In stance: the swing
+    reference of the other foot. Returns 0, or the planner's status code of a failed re-plan.
+    """
+    tick = cs[CS_TICK : CS_TICK + 7]
+    tick[0] = t
+    tick[1] = nom_x
+    tick[2] = nom_y
+    tick[3] = vx
+    tick[4] = vy
+    tick[5] = phi
+    tick[6] = yaw
+    leg = int(cs[CS_LEG])
+    other = 1 - leg
+    if cs[CS_PHASE] == STANCE:
+        _swing(cs, other, t, cp[CP_Z_FLOOR])
+        return 0
+    status = _preview(cs, cp, t, s, False, nom_x, nom_y, vx, vy, phi, yaw)
+    if status != 0:
+        return status
+    _set_target(cs, leg, cs[CS_PV + PV_FOOT1], cs[CS_PV + PV_FOOT1 + 1])
+    cs[CS_T_ARRIVE + leg] = t + cs[CS_PV + PV_DT_TD1]
+    _set_target(cs, other, cs[CS_PV + PV_FOOT2], cs[CS_PV + PV_FOOT2 + 1])
+    cs[CS_T_ARRIVE + other] = cs[CS_PV + PV_T_TD2]
+    for i in range(2):
+        _swing(cs, i, t, cp[CP_Z_FLOOR])
+    return 0
+
+
+@jit
+def guard_height(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> float:
+    """Touchdown height ``z_TD`` [m] of the flight guard for the CoM state ``s`` (6,).
+
+    Eq. (7) from the state (the touchdown that the preview plans for), or the fixed
+    ``z_floor + dz_TD,des`` with the ``"desired"`` guard. Stored for
+    :func:`controller_touchdown`.
+    """
+    zf = cp[CP_Z_FLOOR]
+    if cp[CP_GUARD_DESIRED] != 0.0:  # Sec. III-A read literally
+        z_td = zf + cp[CP_DZ_TD]
+    else:
+        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_G])
+    cs[CS_Z_GUARD] = z_td
+    return z_td
+
+
+@jit
+def controller_touchdown(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray) -> int:
+    """Switch to stance at time ``t`` [s] with the touchdown state ``s`` (6,).
+
+    Plans stance 1 from the touchdown state (the joystick extrapolated from the last tick at
+    its held input), puts the stance foot on the floor at the plan's mean CMP and starts the
+    stance timer. Returns 0, or :data:`~runlab.bid.planner.TOUCHDOWN_BELOW_FLOOR` if the
+    guard's touchdown height was not above the floor, or the planner's status code.
+    """
+    zf = cp[CP_Z_FLOOR]
+    if not cs[CS_Z_GUARD] > zf:
+        return TOUCHDOWN_BELOW_FLOOR
+    tick = cs[CS_TICK : CS_TICK + 7]
+    kk = t - tick[0]
+    status = _preview(cs, cp, t, s, True, tick[1] + tick[3] * kk, tick[2] + tick[4] * kk,
+                      tick[3], tick[4], tick[5] + tick[6] * kk, tick[6])  # fmt: skip
+    if status != 0:
+        return status
+    for i in range(5):
+        cs[CS_PLAN + i] = cs[CS_PV + PV_PZ1 + i]
+    for i in range(6):
+        cs[CS_PLAN + 5 + i] = cs[CS_PV + PV_PX1 + i]
+        cs[CS_PLAN + 11 + i] = cs[CS_PV + PV_PY1 + i]
+    leg = int(cs[CS_LEG])
+    other = 1 - leg
+    cs[CS_FOOT] = cs[CS_PV + PV_FOOT1]
+    cs[CS_FOOT + 1] = cs[CS_PV + PV_FOOT1 + 1]
+    cs[CS_FOOT + 2] = zf
+    _set_target(cs, leg, cs[CS_FOOT], cs[CS_FOOT + 1])
+    _set_target(cs, other, cs[CS_PV + PV_FOOT2], cs[CS_PV + PV_FOOT2 + 1])
+    cs[CS_T_ARRIVE + other] = cs[CS_PV + PV_T_TD2]
+    for j in range(3):
+        cs[CS_FEET + 3 * leg + j] = cs[CS_FOOT + j]
+    cs[CS_PHASE] = STANCE
+    cs[CS_TS] = 0.0
+    cs[CS_T_TD] = t
+    return 0
+
+
+@jit
+def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bool:
+    """Advance the stance timer by ``h`` [s], the plant now at time ``t`` [s].
+
+    At ``t_s >= T_s`` (to 1e-12 s) take off: the stance foot becomes the swing foot, lifted
+    off at ``t``, and the other leg is next. Returns whether it took off.
+    """
+    cs[CS_TS] += h
+    if not cs[CS_TS] >= cp[CP_T_S] - 1e-12:
+        return False
+    leg = int(cs[CS_LEG])
+    cs[CS_LIFTOFF + 2 * leg] = cs[CS_FOOT]
+    cs[CS_LIFTOFF + 2 * leg + 1] = cs[CS_FOOT + 1]
+    cs[CS_T_LIFTOFF + leg] = t
+    cs[CS_LEG] = 1 - leg
+    cs[CS_PHASE] = FLIGHT
+    return True
+
+
+# ------------------------------------------------------------------ Python interface
+@dataclass(frozen=True)
+class BIDCommand:
+    """The controller's output at a control tick.
+
+    Attributes
+    ----------
+    phase : int
+        ``FLIGHT`` (0) or ``STANCE`` (1).
+    leg : int
+        Stance leg in stance, next stance leg in flight (0 left, 1 right).
+    force : numpy.ndarray
+        Commanded leg force ``F_leg,des`` (3,) [N] at the tick, Eq. (28); zero in flight.
+        Inside a stance step sample :meth:`BIDController.leg_force` instead.
+    feet : numpy.ndarray
+        Foot positions (2, 3) [m]: the stance foot on the floor, swing-foot references.
+    foot_targets : numpy.ndarray
+        Foot targets (2, 2) [m], the mean CMPs of the previewed stances (Eq. 22).
+    """
+
+    phase: int
+    leg: int
+    force: np.ndarray
+    feet: np.ndarray
+    foot_targets: np.ndarray
+
+
+def _state(name: str, state) -> np.ndarray:
+    s = np.array(state, dtype=float).reshape(-1)
+    if s.shape != (6,) or not np.all(np.isfinite(s)):
+        raise InvalidParameter(name, state, "a finite CoM state (x, y, z, xdot, ydot, zdot)")
+    return s
+
+
+class BIDController:
+    """The BID state machine for any simulator (Englsberger et al., Sec. III).
+
+    Call :meth:`start` once, then per control tick ``t = t0 + k dt`` :meth:`control`. The
+    simulator integrates the CoM between ticks:
+
+    - in flight (:attr:`phase` 0) it watches the guard: the CoM below
+      :meth:`touchdown_height` and descending; there it calls :meth:`touchdown`, which
+      returns the stance foot;
+    - in stance it applies the commanded force :meth:`leg_force` ``(t_s)`` (sampled at its
+      integrator's nodes; a point-foot plant projects it, Eq. 29), integrates at most
+      :attr:`stance_time_left` and reports each integrated stance time ``h`` with
+      :meth:`advance`, which takes off at ``T_s``.
+
+    Parameters
+    ----------
+    params
+        Design parameters; default the paper's (Sec. IV).
+    joystick
+        ``t -> (xdot, ydot, yaw rate)`` [m/s, m/s, rad/s] (Sec. III-G), sampled at the ticks
+        and held in between; ``None`` stands still.
+    first_leg
+        Leg of the first stance: 0 left, 1 right.
+    heading0
+        Initial nominal heading [rad].
+    dt
+        Control sampling time [s], in ``(0, T_s]``: the hold time of the joystick input.
+    touchdown_guard
+        ``"predicted"``: the guard height is Eq. (7)'s from the current state (the touchdown
+        the preview plans for); ``"desired"``: the fixed ``z_floor + dz_TD,des``.
+
+    Raises
+    ------
+    InvalidParameter
+        A bad argument.
+
+    Notes
+    -----
+    :func:`runlab.bid.simulate` runs the same compiled kernels inside its loop.
+    """
+
+    def __init__(
+        self,
+        params: BIDParams | None = None,
+        joystick: JoystickProfile | None = None,
+        *,
+        first_leg: int = 0,
+        heading0: float = 0.0,
+        dt: float = 1e-3,
+        touchdown_guard: str = "predicted",
+    ) -> None:
+        p = BIDParams() if params is None else params
+        if not (math.isfinite(dt) and 0 < dt <= p.T_s):
+            raise InvalidParameter("dt", dt, f"a finite number in (0, T_s = {p.T_s:g}] [s]")
+        if first_leg not in (0, 1):
+            raise InvalidParameter("first_leg", first_leg, "0 (left) or 1 (right)")
+        if not math.isfinite(heading0):
+            raise InvalidParameter("heading0", heading0, "a finite number [rad]")
+        self.params = p
+        self.joystick = joystick
+        self.first_leg = int(first_leg)
+        self.heading0 = float(heading0)
+        self.dt = float(dt)
+        self.touchdown_guard = touchdown_guard
+        self.cp = controller_params(p, touchdown_guard)
+        self.cs = np.zeros(CS_SIZE)
+        self._started = False
+
+    # -------------------------------------------------------------- events and commands
+    def start(self, t: float, state) -> None:
+        """Start in flight at time ``t`` [s] from the CoM state ``(x, y, z, xdot, ydot, zdot)``.
+
+        The joystick's nominal CoM starts at the CoM's ``(x, y)``, its heading at
+        ``heading0``; both feet rest under the CoM.
+        """
+        s = _state("state", state)
+        controller_start(self.cs, self.cp, float(t), s, self.first_leg)
+        self._origin = s[:2].copy()
+        self._integral = np.zeros(3)  # joystick integrated over the past ticks
+        self._held = None
+        self._started = True
+
+    def control(self, t: float, state) -> BIDCommand:
+        """The controller at the control tick ``t`` [s] with the measured CoM ``state`` (6,).
+
+        Samples the joystick at ``t``; in flight re-plans both stances (Sec. III-F) and moves
+        the foot targets and swing references.
+
+        Raises
+        ------
+        InfeasiblePlan
+            No plan exists from this state (the run has failed).
+        """
+        self._require_started()
+        s = _state("state", state)
+        cmd = sample_joystick(self.joystick, np.array([float(t)]))[0]
+        if self._held is not None:  # zero-order hold, as runlab.bid.steering.integrate_joystick
+            self._integral += self._held * self.dt
+        self._held = cmd
+        nom_x = self._origin[0] + self._integral[0]
+        nom_y = self._origin[1] + self._integral[1]
+        phi = self.heading0 + self._integral[2]
+        status = controller_tick(self.cs, self.cp, float(t), s, nom_x, nom_y, cmd[0], cmd[1],
+                                 phi, cmd[2])  # fmt: skip
+        self._raise(status, t)
+        force = self.leg_force(self.stance_time) if self.phase == STANCE else np.zeros(3)
+        return BIDCommand(self.phase, self.leg, force, self.feet, self.foot_targets)
+
+    def touchdown_height(self, state) -> float:
+        """Touchdown height ``z_TD`` [m] of the guard for the flight state ``state`` (6,).
+
+        The guard fires when the CoM is below it with a negative vertical velocity. With the
+        ``"predicted"`` guard it is Eq. (7) and depends on the state: evaluate it at the start
+        of each flight step. :meth:`touchdown` checks the last value.
+        """
+        self._require_started()
+        return float(guard_height(self.cs, self.cp, _state("state", state)))
+
+    def touchdown(self, t: float, state) -> np.ndarray:
+        """Touch down at time ``t`` [s] in the CoM ``state`` (6,) where the guard fired.
+
+        Plans the stance from the touchdown state (Eqs. 8-27, the joystick extrapolated at
+        its held input from the last tick) and starts the stance timer ``t_s = 0``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The stance foot (3,) [m] on the floor: the plan's mean CMP (Eq. 22).
+
+        Raises
+        ------
+        InfeasiblePlan
+            The touchdown height was not above the floor, or no plan exists.
+        """
+        self._require_phase(FLIGHT, "touchdown")
+        status = controller_touchdown(self.cs, self.cp, float(t), _state("state", state))
+        self._raise(status, t)
+        return self.foot
+
+    def leg_force(self, t_s: float) -> np.ndarray:
+        """Commanded leg force ``F_leg,des(t_s)`` (3,) [N] of the stance plan, Eq. (28).
+
+        ``m (acc_plan(t_s) + [0, 0, g])``: a function of the stance time ``t_s`` [s] only, so
+        an integrator may sample it anywhere in ``[0, T_s]``.
+        """
+        self._require_phase(STANCE, "leg_force")
+        return np.array(stance_force(self.cs, self.cp, float(t_s)))
+
+    def advance(self, t: float, h: float) -> bool:
+        """Report that the plant integrated the stance by ``h`` [s], up to time ``t`` [s].
+
+        Advances the stance timer; when it reaches ``T_s`` the controller takes off (lift-off
+        of the stance foot at ``t``, the other leg next) and returns True.
+        """
+        self._require_phase(STANCE, "advance")
+        return bool(controller_advance(self.cs, self.cp, float(t), float(h)))
+
+    # -------------------------------------------------------------- state
+    @property
+    def phase(self) -> int:
+        """``FLIGHT`` (0) or ``STANCE`` (1)."""
+        return int(self.cs[CS_PHASE])
+
+    @property
+    def leg(self) -> int:
+        """Stance leg in stance, next stance leg in flight (0 left, 1 right)."""
+        return int(self.cs[CS_LEG])
+
+    @property
+    def stance_time(self) -> float:
+        """Stance timer ``t_s`` [s] (0 at touchdown)."""
+        return float(self.cs[CS_TS])
+
+    @property
+    def stance_time_left(self) -> float:
+        """``T_s - t_s`` [s]: the longest stance step that does not pass take-off."""
+        return float(self.cp[CP_T_S] - self.cs[CS_TS])
+
+    @property
+    def foot(self) -> np.ndarray:
+        """Stance foot (3,) [m] of the current (or last) stance."""
+        return self.cs[CS_FOOT : CS_FOOT + 3].copy()
+
+    @property
+    def plan(self) -> np.ndarray:
+        """Stance plan (17,): ``pz`` (5), ``px`` (6), ``py`` (6), ascending powers of ``t_s``."""
+        return self.cs[CS_PLAN : CS_PLAN + 17].copy()
+
+    @property
+    def preview(self) -> Preview:
+        """The latest two-stance preview (at the last flight tick or touchdown)."""
+        return Preview.from_array(self.cs[CS_PV : CS_PV + PV_SIZE])
+
+    @property
+    def feet(self) -> np.ndarray:
+        """Foot positions (2, 3) [m]."""
+        return self.cs[CS_FEET : CS_FEET + 6].reshape(2, 3).copy()
+
+    @property
+    def foot_targets(self) -> np.ndarray:
+        """Foot targets (2, 2) [m] of both legs."""
+        return self.cs[CS_TARGET : CS_TARGET + 4].reshape(2, 2).copy()
+
+    @property
+    def nominal(self) -> tuple[float, float, float]:
+        """Joystick's nominal CoM ``(x, y)`` [m] and heading [rad] at the last tick."""
+        tick = self.cs[CS_TICK : CS_TICK + 7]
+        return float(tick[1]), float(tick[2]), float(tick[5])
+
+    def _require_started(self) -> None:
+        if not self._started:
+            raise InvalidParameter("BIDController", "not started", "started with start()")
+
+    def _require_phase(self, phase: int, method: str) -> None:
+        self._require_started()
+        if self.phase != phase:
+            want = "stance" if phase == STANCE else "flight"
+            raise InvalidParameter(f"BIDController.{method}", f"phase {self.phase}",
+                                   f"called in {want}")  # fmt: skip
+
+    @staticmethod
+    def _raise(status: int, t: float) -> None:
+        if status:
+            raise InfeasiblePlan(STATUS_REASONS[status], f"{STATUS_MESSAGES[status]} "
+                                 f"(t = {float(t):.6g} s)")  # fmt: skip

@@ -1,0 +1,285 @@
+"""Hybrid dynamics of the biped on the model terms ``(M, h, J, Jdot v)``: one implementation.
+
+Flight (Eq. 9), stance on a pinned point foot (Eqs. 6-8), the plastic impact (Eq. 10), the
+RK4 step under a held torque, the event functions and the event locator are written once
+here and compiled. They read the model through three functions, ``all_terms``, ``feet`` and
+``com_velocity``, with a model table ``tab``:
+
+- the **compiled** backend (default) is the closed form of :mod:`runlab.biped.kernel`;
+- the **Pinocchio** backend (the reference) runs the very same code objects as plain Python,
+  with those three names bound to :class:`~runlab.biped.model.PlanarBiped` (see
+  :func:`_python_twins`), so the two backends differ only in where ``M, h, J, Jdot v`` come
+  from. Tests hold them equal to rounding.
+
+The constrained solve uses the Cholesky factor of ``M`` and the Schur complement
+``J M^-1 J^T``: ``[M, -J^T; J, 0] [qdd; lam] = [S^T tau - h; -Jdot v]`` (Eq. 8).
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from enum import StrEnum
+
+import numpy as np
+
+from runlab._jit import jit
+from runlab.biped import kernel
+from runlab.biped.kernel import all_terms, com_velocity, feet
+from runlab.biped.model import PlanarBiped, Terms
+from runlab.errors import InvalidParameter
+from runlab.hybrid.events import bracket_update, trial_point
+
+FLIGHT = -1
+"""Contact mode of flight; modes 0 and 1 are stance on that leg."""
+
+EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1", ""),
+          1: ("liftoff", "strike0", "")}  # fmt: skip
+"""Names of the three event values of each mode (see :func:`events`)."""
+
+
+class Backend(StrEnum):
+    """Where the model terms come from."""
+
+    COMPILED = "compiled"
+    """The closed form of :mod:`runlab.biped.kernel`, compiled (default, fast)."""
+    PINOCCHIO = "pinocchio"
+    """:class:`~runlab.biped.model.PlanarBiped` (Pinocchio), the reference."""
+
+    @classmethod
+    def parse(cls, value: str | Backend, name: str = "dynamics") -> Backend:
+        """The backend named ``value``, else :class:`InvalidParameter` naming ``name``."""
+        try:
+            return cls(value)
+        except ValueError:
+            raise InvalidParameter(name, value, "'compiled' or 'pinocchio'") from None
+
+
+BACKENDS = tuple(b.value for b in Backend)
+
+
+@jit
+def _cholesky(M):
+    """Lower Cholesky factor of a symmetric positive definite matrix."""
+    n = M.shape[0]
+    L = np.zeros((n, n))
+    for j in range(n):
+        s = M[j, j]
+        for k in range(j):
+            s -= L[j, k] * L[j, k]
+        L[j, j] = math.sqrt(s)
+        for i in range(j + 1, n):
+            s = M[i, j]
+            for k in range(j):
+                s -= L[i, k] * L[j, k]
+            L[i, j] = s / L[j, j]
+    return L
+
+
+@jit
+def _cho_solve(L, b):
+    n = L.shape[0]
+    y = np.empty(n)
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= L[i, k] * y[k]
+        y[i] = s / L[i, i]
+    x = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= L[k, i] * x[k]
+        x[i] = s / L[i, i]
+    return x
+
+
+@jit
+def constrained(L, J, qf, dJv):
+    """``(qddot, lambda)`` of ``[M, -J^T; J, 0] [qdd; lam] = [M qf; -dJv]`` via the Schur
+    complement ``J M^-1 J^T`` (Eq. 8), with ``L`` the Cholesky factor of ``M``."""
+    X0 = _cho_solve(L, J[0].copy())
+    X1 = _cho_solve(L, J[1].copy())
+    s00 = J[0] @ X0
+    s01 = J[0] @ X1
+    s11 = J[1] @ X1
+    r0 = -dJv[0] - J[0] @ qf
+    r1 = -dJv[1] - J[1] @ qf
+    det = s00 * s11 - s01 * s01
+    lam = np.empty(2)
+    lam[0] = (s11 * r0 - s01 * r1) / det
+    lam[1] = (s00 * r1 - s01 * r0) / det
+    return qf + X0 * lam[0] + X1 * lam[1], lam
+
+
+@jit
+def solve(M, h, tau, mode, Jf, dJf):
+    """``(qddot, lambda)`` from the terms: flight (``mode < 0``, Eq. 9) or stance on foot
+    ``mode`` (Eqs. 6-8, ``lambda`` the ground force on the foot [N])."""
+    rhs = -h
+    rhs[3:] += tau
+    L = _cholesky(M)
+    qf = _cho_solve(L, rhs)
+    if mode < 0:
+        return qf, np.zeros(2)
+    return constrained(L, Jf[mode], qf, dJf[mode])
+
+
+@jit
+def accel(q, v, tau, mode, tab):
+    """``(qddot, lambda, vcom)`` at a state under torque ``tau`` (see :func:`solve`)."""
+    M, h, _, vcom, _, _, _, Jf, dJf = all_terms(q, v, tab)
+    qdd, lam = solve(M, h, tau, mode, Jf, dJf)
+    return qdd, lam, vcom
+
+
+@jit
+def rk4(q, v, dt, tau, mode, tab):
+    """One classical Runge-Kutta 4 step under a held torque."""
+    a1 = accel(q, v, tau, mode, tab)[0]
+    q2, v2 = q + 0.5 * dt * v, v + 0.5 * dt * a1
+    a2 = accel(q2, v2, tau, mode, tab)[0]
+    q3, v3 = q + 0.5 * dt * v2, v + 0.5 * dt * a2
+    a3 = accel(q3, v3, tau, mode, tab)[0]
+    q4, v4 = q + dt * v3, v + dt * a3
+    a4 = accel(q4, v4, tau, mode, tab)[0]
+    return (q + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4),
+            v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4))  # fmt: skip
+
+
+@jit
+def events(q, v, tau, mode, tab):
+    """Event values; each fires going from > 0 to <= 0 (names in :data:`EVENTS`).
+
+    Flight: ``[foot0_y, foot1_y, vcom_y]`` (touchdowns, apex). Stance on leg ``m``:
+    ``[lambda_y, swing_foot_y, 1]`` (liftoff, swing strike, unused).
+    """
+    f = feet(q, tab)
+    out = np.empty(3)
+    if mode < 0:
+        out[0], out[1], out[2] = f[0, 1], f[1, 1], com_velocity(q, v, tab)[1]
+        return out
+    _, lam, _ = accel(q, v, tau, mode, tab)
+    out[0], out[1], out[2] = lam[1], f[1 - mode, 1], 1.0
+    return out
+
+
+@jit
+def locate(q, v, dt, tau, mode, tab, k, g0, g1):
+    """Illinois search (:mod:`runlab.hybrid.events`) for the RK4 step length at which event
+    ``k`` crosses zero, to 1e-10 s."""
+    lo, hi, flo, fhi, side = 0.0, dt, g0, g1, 0
+    for _ in range(60):
+        hm = trial_point(lo, hi, flo, fhi)
+        qm, vm = rk4(q, v, hm, tau, mode, tab)
+        fm = events(qm, vm, tau, mode, tab)[k]
+        lo, hi, flo, fhi, side = bracket_update(lo, hi, flo, fhi, side, hm, fm)
+        if hi - lo < 1e-10:
+            break
+    return hi
+
+
+@jit
+def impact(q, v, leg, tab):
+    """Plastic impact of foot ``leg`` (Eq. 10): ``(v+, impulse)``, from
+    ``[M, -J^T; J, 0] [v+; Lambda] = [M v-; 0]``: the foot stops."""
+    M, _, _, _, _, _, _, Jf, _ = all_terms(q, v, tab)
+    L = _cholesky(M)
+    return constrained(L, Jf[leg], v.copy(), np.zeros(2))
+
+
+def _pin_all_terms(q, v, robot: PlanarBiped):
+    return tuple(robot.terms(q, v))
+
+
+def _pin_com(q, v, robot: PlanarBiped):
+    return robot.com(q)
+
+
+def _pin_feet(q, robot: PlanarBiped):
+    return robot.feet(q)
+
+
+def _pin_com_velocity(q, v, robot: PlanarBiped):
+    return robot.com_velocity(q, v)
+
+
+def _python_twins() -> dict[str, types.FunctionType]:
+    """The functions above as plain Python, with the model read from Pinocchio.
+
+    Each twin is built from the compiled function's own code object, with the globals
+    ``all_terms``, ``feet`` and ``com_velocity`` bound to the Pinocchio model and the
+    functions of this module bound to their twins; the linear algebra stays compiled.
+    """
+    names = ("accel", "rk4", "events", "locate", "impact")
+    env = dict(globals())
+    env.update(all_terms=_pin_all_terms, feet=_pin_feet, com_velocity=_pin_com_velocity)
+    for name in names:
+        py = globals()[name].py_func
+        env[name] = types.FunctionType(py.__code__, env, name, py.__defaults__)
+    return {name: env[name] for name in names}
+
+
+class BipedDynamics:
+    """The biped's hybrid dynamics on one backend, with the interface the simulator needs.
+
+    Parameters
+    ----------
+    robot
+        The model (its parameters feed the closed form; Pinocchio reads it directly).
+    backend
+        :class:`Backend` or its name.
+    """
+
+    _twins: dict | None = None
+
+    def __init__(self, robot: PlanarBiped, backend: Backend | str = Backend.COMPILED) -> None:
+        self.robot = robot
+        self.backend = Backend.parse(backend)
+        if self.backend is Backend.COMPILED:
+            self.tab = kernel.tables(robot.params)
+            fns = {"accel": accel, "rk4": rk4, "events": events, "locate": locate,
+                   "impact": impact}  # fmt: skip
+            self._terms, self._feet, self._com = all_terms, feet, kernel.com
+        else:
+            if BipedDynamics._twins is None:
+                BipedDynamics._twins = _python_twins()
+            self.tab = robot
+            fns = BipedDynamics._twins
+            self._terms, self._feet, self._com = _pin_all_terms, _pin_feet, _pin_com
+        self._accel, self._rk4, self._events = fns["accel"], fns["rk4"], fns["events"]
+        self._locate, self._impact = fns["locate"], fns["impact"]
+
+    def terms(self, q: np.ndarray, v: np.ndarray) -> Terms:
+        """All model terms at one state (not validated: hot path)."""
+        return Terms(*self._terms(q, v, self.tab))
+
+    def accel(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray,
+              mode: int) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+        """``(qddot, lambda)`` in ``mode`` under torque ``tau``."""
+        qdd, lam, _ = self._accel(q, v, tau, mode, self.tab)
+        return qdd, lam
+
+    def rk4(self, q, v, h: float, tau, mode: int):
+        """One RK4 step of length ``h`` [s]: ``(q, v)``."""
+        return self._rk4(q, v, h, tau, mode, self.tab)
+
+    def events(self, q, v, tau, mode: int) -> np.ndarray:
+        """The three event values of ``mode`` (:data:`EVENTS`)."""
+        return self._events(q, v, tau, mode, self.tab)
+
+    def locate(self, q, v, h: float, tau, mode: int, k: int, g0: float, g1: float) -> float:
+        """Step length in ``(0, h]`` at which event ``k`` fires."""
+        return self._locate(q, v, h, tau, mode, self.tab, k, g0, g1)
+
+    def impact(self, q, v, leg: int) -> np.ndarray:
+        """Velocity after the impact of foot ``leg``."""
+        return self._impact(q, v, leg, self.tab)[0]
+
+    def feet(self, q) -> np.ndarray:
+        """Positions of both feet [m], (2, 2)."""
+        return self._feet(q, self.tab)
+
+    def com(self, q, v) -> np.ndarray:
+        """Whole-body COM position [m], (2,)."""
+        return self._com(q, v, self.tab)

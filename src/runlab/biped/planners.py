@@ -1,0 +1,233 @@
+"""Step-to-step planners of the biped: dead-beat SLIP strides and momentum-based foot placement.
+
+A planner turns a measured state at a stride boundary into a :class:`StridePlan` (the COM
+path, its event times and the foot target) that the task-space controller
+(:class:`~runlab.biped.controller.SlipEmbeddingController`) tracks. Two moments count:
+
+- at **liftoff** (and at the start) the coming stride is planned from the apex that the
+  ballistic flight will reach (Secer & Cinar, Sec. III-B; Eq. 5 dead-beat on the SLIP);
+- at the **apex** the trunk pitch is measured and the momentum-based foot placement
+  (Sec. IV-B, Eq. 16) shifts the foot target by ``dx_u``.
+
+Another template (e.g. TSLIP-VPPC) plugs in as another planner.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from runlab.biped.trunk import TrunkPID, stride_model
+from runlab.errors import InvalidParameter
+from runlab.slip.deadbeat import DeadbeatCommand, deadbeat_step
+from runlab.slip.options import StanceOptions
+from runlab.slip.params import ApexState, SlipParams
+from runlab.slip.return_map import SlipStep, simulate_step
+
+# The robot's measured apex speed can be a hair below zero when hopping in place.
+_PLAN_OPTIONS = StanceOptions(allow_reversal=True)
+
+
+def biped_slip_params(total_mass: float, gravity: float, stiffness: float = 25_000.0,
+                      rest_length: float = 0.65) -> SlipParams:  # fmt: skip
+    """The SLIP embedded in the robot: its total mass [kg], and runlab's ``k``, ``l0``.
+
+    See :meth:`runlab.slip.SlipParams.robot` for why ``k = 25 kN/m`` and ``l0 = 0.65 m``.
+    """
+    return SlipParams(mass=total_mass, stiffness=stiffness, rest_length=rest_length,
+                      gravity=gravity)  # fmt: skip
+
+
+def ballistic(t0: float, c0: np.ndarray, v0: np.ndarray, g: float,
+              t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """COM position, velocity and acceleration at ``t`` of a flight from ``(t0, c0, v0)``."""
+    s = t - t0
+    p = c0 + v0 * s + np.array([0.0, -0.5 * g * s * s])
+    return p, v0 + np.array([0.0, -g * s]), np.array([0.0, -g])
+
+
+@dataclass(frozen=True)
+class MeasuredState:
+    """What the controller measured at a stride boundary.
+
+    Attributes
+    ----------
+    event : str
+        ``"liftoff"`` (also used at the start, in flight) or ``"apex"``.
+    t : float
+        Time of the measurement [s].
+    com, vcom : ndarray, shape (2,)
+        COM position [m] and velocity [m/s].
+    pitch, pitch_rate : float
+        Trunk pitch [rad] and its rate [rad/s], counter-clockwise positive; at an apex,
+        taken back to the apex instant.
+    """
+
+    event: str
+    t: float
+    com: np.ndarray
+    vcom: np.ndarray
+    pitch: float = 0.0
+    pitch_rate: float = 0.0
+
+
+@dataclass
+class StrideLog:
+    """What the planner decided at one apex (stride k)."""
+
+    t_apex: float
+    apex: ApexState
+    target: ApexState
+    pitch: float
+    pitch_rate: float
+    dx_u: float
+    damping: float
+    touchdown_angle: float
+    exact: bool
+    predicted_next: tuple[float, float] | None = None  # LTV prediction of (th, thdot)
+    gains: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class SlipStride:
+    """A planned SLIP stride in world time: the :class:`~runlab.hybrid.StridePlan` of the biped.
+
+    Attributes
+    ----------
+    step : SlipStep
+        The template stride, times from its starting apex.
+    t0 : float
+        World time of the starting apex [s].
+    foot_offset : float
+        Shift of the foot target from the SLIP's foothold [m] (``dx_u``).
+    command : DeadbeatCommand
+        The dead-beat command that made ``step``.
+    target : ApexState
+        The apex the stride aims at.
+    log : StrideLog or None
+        The apex decision, once the apex was planned.
+    """
+
+    step: SlipStep
+    t0: float
+    foot_offset: float
+    command: DeadbeatCommand
+    target: ApexState
+    log: StrideLog | None = None
+
+    @property
+    def t_touchdown(self) -> float:
+        """Touchdown time from the starting apex [s]."""
+        return self.step.t_touchdown
+
+    @property
+    def t_liftoff(self) -> float:
+        """Liftoff time from the starting apex [s]."""
+        return self.step.t_liftoff
+
+    @property
+    def t_apex(self) -> float:
+        """Time of the next apex from the starting apex [s]."""
+        return self.step.t_apex
+
+    @property
+    def foot_x(self) -> float:
+        """Foot target on the ground [m]: the SLIP foothold plus the offset."""
+        return self.step.foot_x + self.foot_offset
+
+    def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """SLIP COM position, velocity, acceleration at stride time ``t`` [s]."""
+        return self.step.com_state_at(t)
+
+
+class SlipStridePlanner:
+    """Dead-beat SLIP strides (Eq. 5) toward a schedule of apex targets.
+
+    Parameters
+    ----------
+    slip
+        The embedded SLIP.
+    targets
+        Desired apex after each stride; the last one is held after the schedule ends.
+    """
+
+    def __init__(self, slip: SlipParams, targets: Sequence[ApexState]) -> None:
+        if not targets:
+            raise InvalidParameter("targets", "[]", "a non-empty list of ApexState")
+        self.slip = slip
+        self.targets = list(targets)
+        self.stride = -1
+        self._guess = None
+
+    def target(self) -> ApexState:
+        """The apex target of the current stride."""
+        return self.targets[min(max(self.stride, 0), len(self.targets) - 1)]
+
+    def plan(self, m: MeasuredState, foot_offset: float = 0.0) -> SlipStride:
+        """The stride from the apex that the flight measured at liftoff will reach."""
+        self.stride += 1
+        g = self.slip.gravity
+        t_ap = m.t + m.vcom[1] / g
+        apex_c, _, _ = ballistic(m.t, m.com, m.vcom, g, t_ap)
+        apex = ApexState(apex_c[1], m.vcom[0])
+        target = self.target()
+        cmd = deadbeat_step(self.slip, apex, target, strict=False, guess=self._guess,
+                            options=_PLAN_OPTIONS)  # fmt: skip
+        self._guess = (cmd.damping, cmd.touchdown_angle)
+        step = simulate_step(self.slip, apex, cmd.damping, cmd.touchdown_angle, x0=apex_c[0],
+                             options=_PLAN_OPTIONS)  # fmt: skip
+        return SlipStride(step, t_ap, foot_offset, cmd, target)
+
+
+class MomentumFootPlacement:
+    """SLIP strides with the momentum-based foot placement of Sec. IV-B.
+
+    At liftoff it plans the SLIP stride (:class:`SlipStridePlanner`); at the apex the trunk
+    PID on the apex-to-apex LTV model (Eq. 16) gives ``dx_u`` and the foot target moves by it.
+    The offset is kept until the next apex, so the foot is first aimed with the last one.
+
+    Parameters
+    ----------
+    slip_planner
+        The template planner.
+    trunk_inertia
+        ``I_b`` [kg m^2].
+    eigenvalues
+        Desired closed-loop eigenvalues of the 3x3 apex-to-apex loop.
+    dx_limit
+        Saturation of ``|dx_u|`` [m].
+    enabled
+        With False, ``dx_u = 0`` (trunk control off); the LTV prediction is still logged.
+    """
+
+    def __init__(self, slip_planner: SlipStridePlanner, trunk_inertia: float,
+                 eigenvalues: tuple[float, float, float], dx_limit: float,
+                 enabled: bool = True) -> None:  # fmt: skip
+        self.slip_planner = slip_planner
+        self.trunk_inertia = trunk_inertia
+        self.pid = TrunkPID(eigenvalues, trunk_inertia, dx_limit)
+        self.enabled = enabled
+        self.dx_u = 0.0
+        self._current: SlipStride | None = None
+
+    def plan(self, m: MeasuredState) -> SlipStride:
+        """The plan at a liftoff, or the foot-shifted plan at an apex."""
+        if m.event != "apex" or self._current is None:
+            self._current = self.slip_planner.plan(m, self.dx_u)
+            return self._current
+        cur = self._current
+        th, thd = m.pitch, m.pitch_rate
+        self.dx_u = self.pid.offset(cur.step, th, thd) if self.enabled else 0.0
+        model = stride_model(cur.step, self.trunk_inertia)
+        pred = model.A @ np.array([th, thd]) + model.B * self.dx_u
+        cmd = cur.command
+        log = StrideLog(
+            t_apex=cur.t0, apex=cur.step.apex, target=cur.target, pitch=th, pitch_rate=thd,
+            dx_u=self.dx_u, damping=cmd.damping, touchdown_angle=cmd.touchdown_angle,
+            exact=cmd.exact, predicted_next=(float(pred[0]), float(pred[1])),
+            gains=tuple(float(g) for g in self.pid.last_gains),
+        )  # fmt: skip
+        self._current = SlipStride(cur.step, cur.t0, self.dx_u, cmd, cur.target, log)
+        return self._current

@@ -1,0 +1,189 @@
+"""Closed-loop running of the planar biped: the library's one entry point.
+
+:func:`run` puts the pieces together: the momentum-based foot placement over dead-beat SLIP
+strides (:mod:`runlab.biped.planners`), the task-space embedding
+(:class:`~runlab.biped.controller.SlipEmbeddingController`) and the hybrid simulator
+(:func:`~runlab.biped.simulate.simulate`), from an apex state (:func:`initial_state`), for
+one stride per target.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from runlab.biped.controller import ControllerParams, SlipEmbeddingController
+from runlab.biped.model import A1, A2, B1, B2, PlanarBiped
+from runlab.biped.planners import (
+    MomentumFootPlacement,
+    SlipStridePlanner,
+    StrideLog,
+    biped_slip_params,
+)
+from runlab.biped.simulate import BipedResult, SimOptions, simulate
+from runlab.errors import InvalidParameter
+from runlab.hybrid.failure import Failure
+from runlab.hybrid.protocols import Controller
+from runlab.slip.params import ApexState, SlipParams
+
+#: Time allowed per stride before a run is cut [s]; a stride lasts well under it.
+STRIDE_TIME_BOUND = 1.5
+#: Time allowed on top, for the first descent [s].
+START_TIME_BOUND = 2.0
+
+
+def initial_state(robot: PlanarBiped, apex: ApexState,
+                  leg_length: float = 0.5) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """An apex state: trunk upright, COM at the apex, both legs straight down.
+
+    Parameters
+    ----------
+    robot
+        The model.
+    apex
+        COM height [m] and forward speed [m/s].
+    leg_length
+        Hip-to-foot length of both legs [m].
+
+    Returns
+    -------
+    q, v : ndarray, shape (7,)
+    """
+    dl = robot.params.link_length
+    if not (0.0 < leg_length < 2 * dl):
+        raise InvalidParameter("leg_length", leg_length, f"in (0, {2 * dl:g}) [m]")
+    q = np.zeros(7)
+    q[1] = 1.0
+    phi = math.acos(leg_length / (2 * dl))
+    q[A1], q[B1] = -math.pi / 2 + phi, -math.pi / 2 - phi
+    q[A2], q[B2] = q[A1], q[B1]
+    # Place the COM at the apex height.
+    com = robot.com(q)
+    q[1] += apex.height - com[1]
+    q[0] -= com[0]
+    v = np.zeros(7)
+    v[0] = apex.speed
+    for leg in (0, 1):
+        if robot.foot_position(q, leg)[1] <= 0.01:
+            raise InvalidParameter(
+                "apex.height", apex.height, "high enough that the feet clear the ground at the apex"
+            )
+    return q, v
+
+
+@dataclass
+class BipedRun:
+    """Result of :func:`run`.
+
+    Attributes
+    ----------
+    robot : PlanarBiped
+    targets : list of ApexState
+        The apex target of each stride.
+    start : ApexState
+        The initial apex.
+    sim : BipedResult
+        Time series, events, controller calls and records.
+    """
+
+    robot: PlanarBiped
+    targets: list[ApexState]
+    start: ApexState
+    sim: BipedResult
+
+    @property
+    def failure(self) -> Failure | None:
+        """Why the run stopped early, if it did."""
+        return self.sim.failure
+
+    @property
+    def fell(self) -> bool:
+        """Whether the run stopped on a failure."""
+        return self.sim.fell
+
+    @property
+    def strides(self) -> list[StrideLog]:
+        """The planner's decision at each apex."""
+        return self.sim.records["stride"]
+
+    @property
+    def foot_errors(self) -> list[float]:
+        """Touchdown foot position minus its target, per touchdown [m]."""
+        return self.sim.records["foot_error"]
+
+    def apexes(self) -> list[dict]:
+        """The start and every located apex after it, at most one per stride plus one:
+        dicts with ``t``, ``q``, ``com`` and ``vcom``."""
+        q0, v0 = self.sim.q[0], self.sim.v[0]
+        first = {"t": 0.0, "q": q0, "com": self.robot.com(q0),
+                 "vcom": self.robot.com_velocity(q0, v0)}  # fmt: skip
+        later = [a for a in self.sim.apexes if a["t"] > 1e-9]
+        return [first, *later][: len(self.targets) + 1]
+
+
+def default_controller(robot: PlanarBiped, targets: Sequence[ApexState],
+                       params: ControllerParams | None = None, slip: SlipParams | None = None,
+                       dynamics: str = "compiled") -> SlipEmbeddingController:  # fmt: skip
+    """Secer & Cinar's controller: the SLIP embedding with momentum-based foot placement."""
+    p = params or ControllerParams()
+    slip = slip or biped_slip_params(robot.total_mass, robot.params.gravity)
+    planner = MomentumFootPlacement(SlipStridePlanner(slip, targets),
+                                    robot.params.trunk_inertia, p.eigenvalues, p.dx_limit,
+                                    enabled=p.trunk_control)  # fmt: skip
+    return SlipEmbeddingController(robot, planner, p, dynamics=dynamics)
+
+
+def run(
+    robot: PlanarBiped,
+    targets: Sequence[ApexState],
+    *,
+    controller: Controller | ControllerParams | None = None,
+    options: SimOptions | None = None,
+    start: ApexState | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> BipedRun:
+    """Run the biped for one stride per target, from an apex; a fall ends the run early.
+
+    Parameters
+    ----------
+    robot
+        The plant (and, by default, the controller's model).
+    targets
+        Desired apex (height [m], speed [m/s]) after each stride.
+    controller
+        A controller, or the :class:`ControllerParams` of the default one
+        (:func:`default_controller`: SLIP embedding with momentum-based foot placement).
+    options
+        Simulation options (control rate, backend, failure limits).
+    start
+        Initial apex; default ``targets[0]``.
+    progress
+        Called with the number of completed strides.
+
+    Returns
+    -------
+    BipedRun
+        Never raises on a fall: see ``run.failure``.
+    """
+    targets = list(targets)
+    if not targets:
+        raise InvalidParameter("targets", "[]", "a non-empty list of ApexState")
+    opt = options or SimOptions()
+    if controller is None or isinstance(controller, ControllerParams):
+        controller = default_controller(robot, targets, controller, dynamics=opt.dynamics)
+    start = start or targets[0]
+    q0, v0 = initial_state(robot, start)
+    steps = len(targets)
+
+    def stop(res: BipedResult) -> bool:
+        lifted = res.event_count["liftoff"]
+        if progress is not None:
+            progress(min(lifted, steps))
+        return lifted >= steps and len(res.records["stride"]) > steps
+
+    t_end = START_TIME_BOUND + STRIDE_TIME_BOUND * steps
+    sim = simulate(robot, controller, q0, v0, t_end, options=opt, stop=stop)
+    return BipedRun(robot, targets, start, sim)

@@ -1,0 +1,55 @@
+"""``runlab`` command-line interface: one module per command group, no logic.
+
+Errors from runlab (bad flags, invalid parameters, failed runs) print one line,
+``runlab: error: ...``, on stderr and exit with status 2; there is no traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from runlab.cli import bid, biped, slip
+from runlab.cli.common import Parser, one_line, progress
+from runlab.errors import RunlabError
+
+
+def _cmd_demo(args: argparse.Namespace) -> int:
+    from runlab.experiments import main_job
+
+    ok = main_job.run(args.out, say=print, bar=lambda n, what: progress(n, what))
+    return 0 if ok else 1
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``runlab`` argument parser."""
+    ap = Parser(prog="runlab", description="runlab: model-based control of robotic running.")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    demo = sub.add_parser("demo", help="the main job of 'make run': figures and summaries")
+    demo.add_argument("--out", default="results", help="output folder [default: results]")
+    demo.set_defaults(func=_cmd_demo)
+    biped.add_commands(sub)
+    bid.add_commands(sub)
+    slip.add_commands(sub)
+    return ap
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``runlab`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if getattr(args, "func", None) is None:
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args))
+    except RunlabError as err:
+        sys.stderr.write(f"runlab: error: {one_line(err)}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("runlab: interrupted\n")
+        return 130
+
+
+__all__ = ["build_parser", "main"]

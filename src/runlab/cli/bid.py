@@ -1,0 +1,74 @@
+"""``runlab bid run`` and ``runlab bid max-down-force``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from runlab.cli.common import Parser, add_output_args, emit, progress
+from runlab.experiments.registry import BID_SCENARIOS
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from runlab.experiments.outputs import write_outputs
+    from runlab.experiments.registry import study
+
+    st = study(args.scenario)
+    result = st.run(fast=args.fast)
+    summary = result.summary
+    paths = write_outputs(st.load().plot(result), summary, args.out, st.stem,
+                          plot_path=args.plot)  # fmt: skip
+    emit(summary, paths, args.json)
+    if summary.get("fell"):
+        sys.stderr.write(f"runlab: bid run '{args.scenario}' fell: {summary['failure_reason']} "
+                         f"at t = {summary.get('failure_time_s')} s\n")  # fmt: skip
+        return 1
+    return 0
+
+
+def _cmd_max_down_force(args: argparse.Namespace) -> int:
+    from runlab.experiments.outputs import write_outputs
+    from runlab.experiments.registry import study
+
+    st = study("max-down-force")
+    cfg = st.config(fast=args.fast)
+    total = max(1, math.ceil(math.log2((cfg.hi - cfg.lo) / cfg.tol)))
+    with progress(total, "bisection", not args.json) as update:
+        result = st.run(config=cfg, progress=update)
+    paths = write_outputs(st.load().plot(result), result.summary, args.out, st.stem,
+                          plot_path=args.plot)  # fmt: skip
+    if args.json:
+        print(json.dumps(result.summary, indent=2))
+    else:
+        print(f"max continuous downward force: {result.summary['max_down_force_N']:.1f} N "
+              f"(paper: about 750 N)")  # fmt: skip
+        for kind, path in paths.items():
+            print(f"{kind}: {path}")
+    return 0
+
+
+def add_commands(sub) -> None:
+    """The ``bid`` command group."""
+    bid = sub.add_parser("bid", help="3D point-mass running with the BID controller")
+    bsub = bid.add_subparsers(dest="bid_command", metavar="SUBCOMMAND", parser_class=Parser)
+    run = bsub.add_parser(
+        "run",
+        help="run one BID scenario (figure + JSON summary)",
+        description="Run a scenario of Englsberger et al. (Figs. 7-12) on the point-mass biped.",
+    )
+    run.add_argument("--scenario", required=True, choices=sorted(BID_SCENARIOS),
+                     help="which study to run")  # fmt: skip
+    run.add_argument("--plot", help="figure path [default: OUT/bid_<scenario>.png]")
+    add_output_args(run)
+    run.add_argument("--fast", action="store_true", help="short settings (as in the tests)")
+    run.set_defaults(func=_cmd_run)
+    mdf = bsub.add_parser(
+        "max-down-force",
+        help="bisect the largest continuous downward force [N] survived for 10 s",
+    )
+    mdf.add_argument("--plot", help="figure path [default: OUT/bid_max_down_force.png]")
+    add_output_args(mdf)
+    mdf.add_argument("--fast", action="store_true", help="2 s hold, 25 N tolerance")
+    mdf.set_defaults(func=_cmd_max_down_force)

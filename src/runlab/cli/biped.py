@@ -1,0 +1,97 @@
+"""``runlab biped run`` and ``runlab biped sweep``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from runlab.cli.common import Parser, add_output_args, emit, integer, param_flag, progress
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from runlab.biped import BipedParams, ControllerParams
+    from runlab.experiments.secer_cinar import biped_run
+
+    cfg = biped_run.BipedRunConfig(
+        speed=args.speed, apex_height=args.apex_height, steps=args.steps,
+        schedule=args.schedule, robot=BipedParams(link_mass=args.link_mass),
+        controller=ControllerParams(eigenvalues=tuple(args.eigenvalues),
+                                    trunk_control=not args.no_trunk_control),
+    )  # fmt: skip
+    with progress(cfg.steps, "biped strides", not args.json) as update:
+        result = biped_run.run(cfg, progress=update)
+    paths = biped_run.write(result, args.out, animate=args.animate)
+    emit(result.summary, paths, args.json)
+    if result.summary["fell"]:
+        sys.stderr.write(f"runlab: the biped fell after {result.summary['steps_completed']} "
+                         f"steps: {result.summary['failure_message']}\n")  # fmt: skip
+        return 1
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from runlab.experiments.outputs import write_outputs
+    from runlab.experiments.secer_cinar import fig4_sweep
+
+    cfg = fig4_sweep.SweepConfig(
+        speeds=tuple(args.speeds), link_masses=tuple(args.link_masses),
+        apex_height=args.apex_height, steps=args.steps, settle=args.settle,
+        trunk_control=not args.no_trunk_control, jobs=args.jobs,
+    )  # fmt: skip
+    n = len(cfg.speeds) * len(cfg.link_masses)
+    with progress(n, "biped sweep cells", not args.json) as update:
+        result = fig4_sweep.run(cfg, progress=update)
+    summary = result.summary
+    paths = write_outputs(fig4_sweep.plot(result), summary, args.out, "biped_sweep")
+    emit(summary, paths, args.json)
+    if not args.json:
+        for c in summary["cells"]:
+            dev = "fell" if c["fell"] else f"{c['pitch_deviation_deg']:.4f} deg"
+            print(f"  m_l {c['link_mass_kg']:g} kg, {c['speed_m_per_s']:g} m/s: {dev}")
+    return 0 if summary["all_completed"] else 1
+
+
+def add_commands(sub) -> None:
+    """The ``biped`` command group."""
+    from runlab.biped import BipedParams, ControllerParams
+    from runlab.experiments.secer_cinar.biped_run import BipedRunConfig
+    from runlab.experiments.secer_cinar.fig4_sweep import SweepConfig
+
+    biped = sub.add_parser("biped", help="full-order planar biped running SLIP-like")
+    bsub = biped.add_subparsers(dest="biped_command", metavar="SUBCOMMAND", parser_class=Parser)
+    run = bsub.add_parser(
+        "run",
+        help="simulate the biped under SLIP embedding and trunk control",
+        description="Simulate the ATRIAS-like planar biped (Secer & Cinar) tracking dead-beat "
+        "SLIP strides, with the momentum-based foot placement keeping the trunk upright.",
+    )
+    param_flag(run, "--speed", BipedRunConfig, "speed", "target apex speed")
+    param_flag(run, "--apex-height", BipedRunConfig, "apex_height", "target apex COM height")
+    param_flag(run, "--steps", BipedRunConfig, "steps", "strides")
+    param_flag(run, "--link-mass", BipedParams, "link_mass", "mass of each of the 8 leg links")
+    run.add_argument("--no-trunk-control", action="store_true",
+                     help="turn the momentum-based foot placement off")  # fmt: skip
+    param_flag(run, "--schedule", BipedRunConfig, "schedule",
+               "constant target, or the 50-step transient of Fig. 5")  # fmt: skip
+    param_flag(run, "--eigenvalues", ControllerParams, "eigenvalues",
+               "closed-loop eigenvalues of the trunk PID")  # fmt: skip
+    add_output_args(run)
+    run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
+    run.set_defaults(func=_cmd_run)
+
+    sw = bsub.add_parser(
+        "sweep",
+        help="steady-state pitch deviation over speeds and link masses (Fig. 4)",
+        description="Run the biped at constant apex targets over a grid of speeds and link "
+        "masses and report the largest apex pitch after the first strides (Fig. 4).",
+    )
+    param_flag(sw, "--speeds", SweepConfig, "speeds", "apex speed targets")
+    param_flag(sw, "--link-masses", SweepConfig, "link_masses", "link masses")
+    param_flag(sw, "--apex-height", SweepConfig, "apex_height", "apex height target")
+    param_flag(sw, "--steps", SweepConfig, "steps", "strides per cell")
+    param_flag(sw, "--settle", SweepConfig, "settle", "first stride counted in the deviation",
+               type=int)  # fmt: skip
+    sw.add_argument("--no-trunk-control", action="store_true")
+    param_flag(sw, "--jobs", SweepConfig, "jobs", "worker processes", type=integer("--jobs"))
+    add_output_args(sw)
+    sw.set_defaults(func=_cmd_sweep)

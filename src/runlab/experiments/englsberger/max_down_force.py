@@ -1,0 +1,90 @@
+"""BID Sec. IV: the largest continuous downward force under which running goes on for 10 s."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from runlab.bid import BIDParams, simulate
+from runlab.bid.plant import WindowForce
+
+
+@dataclass(frozen=True)
+class Config:
+    """Hop in place; the force acts from ``t_on`` [s] for ``hold`` [s]. Bisection on [lo, hi] N.
+
+    Running "continues" when the run does not fail (the CoM stays above the floor and a
+    touchdown height above the floor exists) for the whole ``hold``.
+    """
+
+    lo: float = 0.0
+    hi: float = 3000.0
+    tol: float = 1.0
+    t_on: float = 0.5
+    hold: float = 10.0
+    params: BIDParams = field(default_factory=BIDParams)
+    dt: float = 1e-3
+
+
+FULL = Config()
+FAST = Config(hold=2.0, tol=25.0)
+
+
+@dataclass
+class Result:
+    config: Config
+    trials: list  # (force, survived, failure_reason, last apex height)
+    summary: dict
+
+
+def survives(c: Config, force: float):
+    r = simulate(c.params, duration=c.t_on + c.hold, dt=c.dt,
+                 external_force=WindowForce((0.0, 0.0, -force), c.t_on))  # fmt: skip
+    ap = r.apexes["pos"]
+    reason = r.failure.reason if r.failure else None
+    return (not r.fell), reason, (float(ap[-1, 2]) if ap.size else None), r
+
+
+def run(config: Config = FULL, progress=None) -> Result:
+    c = config
+    t0 = time.perf_counter()
+    lo, hi = c.lo, c.hi
+    trials, steps = [], 0
+    ok, reason, apex, r = survives(c, hi)
+    steps += r.control_steps
+    trials.append((hi, ok, reason, apex))
+    if ok:
+        lo = hi
+    i = 0
+    while hi - lo > c.tol and not ok:
+        mid = 0.5 * (lo + hi)
+        ok_m, reason, apex, r = survives(c, mid)
+        steps += r.control_steps
+        trials.append((mid, ok_m, reason, apex))
+        lo, hi = (mid, hi) if ok_m else (lo, mid)
+        i += 1
+        if progress:
+            progress(i)
+    _, _, apex_lo, _ = survives(c, lo)
+    summary = {
+        "max_down_force_N": lo,
+        "bracket_N": [lo, hi],
+        "max_down_force_body_weights": lo / c.params.weight,
+        "apex_height_at_limit_m": apex_lo,
+        "first_failure_reason": next((t[2] for t in trials if not t[1]), None),
+        "paper_N": 750.0,
+        "hold_s": c.hold,
+        "trials": [
+            {"force_N": f, "survived": s, "failure_reason": fr, "last_apex_m": a}
+            for f, s, fr, a in trials
+        ],
+        "control_steps": steps,
+        "wall_time_s": time.perf_counter() - t0,
+    }
+    return Result(c, trials, summary)
+
+
+def plot(result: Result):
+    from runlab.viz.bid_plots import plot_bisection
+
+    return plot_bisection(result.trials, "BID: continuous downward force, bisection")

@@ -1,0 +1,73 @@
+"""BID Fig. 9: constant -50 N along x, y or z between two unperturbed windows."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from runlab.bid import BIDParams, simulate
+from runlab.bid.plant import WindowForce
+from runlab.bid.steering import constant
+from runlab.experiments.englsberger.common import ScenarioResult, base_summary, stride_periodicity
+
+AXES = {"x": 0, "y": 1, "z": 2}
+WINDOWS = ("before", "during", "after")
+
+
+@dataclass(frozen=True)
+class Config:
+    """``window`` s unperturbed, ``window`` s of ``force`` [N] along ``axis``, ``window`` s off.
+
+    The robot runs forward at ``speed`` [m/s] (the paper does not give the speed of Fig. 9).
+    Periodicity is measured over the touchdowns in the second half of each window.
+    """
+
+    axis: str = "y"
+    force: float = -50.0
+    window: float = 4.0
+    speed: float = 1.0
+    params: BIDParams = field(default_factory=BIDParams)
+    dt: float = 1e-3
+
+
+def fast(axis: str) -> Config:
+    """The short setting of the push along ``axis``."""
+    return Config(axis=axis, window=1.5)
+
+
+FULL = Config()
+FAST = fast("y")
+
+
+def run(config: Config = FULL) -> ScenarioResult:
+    c = config
+    f = [0.0, 0.0, 0.0]
+    f[AXES[c.axis]] = c.force
+    r = simulate(c.params, duration=3 * c.window, dt=c.dt, joystick=constant(c.speed),
+                 external_force=WindowForce(tuple(f), c.window, 2 * c.window))  # fmt: skip
+    s = base_summary(r, f"push-{c.axis}")
+    st = r.stances
+    k = np.minimum((st["t_td"] / r.dt).astype(int), max(r.t.size - 1, 0))
+    rel = st["td_state"].copy()
+    if r.t.size:
+        rel[:, :2] -= r.ref_pos[k] + r.joystick[k, :2] * (st["t_td"] - r.t[k])[:, None]
+        rel[:, 3:5] -= r.joystick[k, :2]
+    per = {}
+    offs = {}
+    for i, name in enumerate(WINDOWS):
+        sel = (st["t_td"] >= (i + 0.5) * c.window) & (st["t_td"] < (i + 1) * c.window)
+        per[name] = stride_periodicity(rel[sel])
+        offs[name] = [float(v) for v in rel[sel, :3].mean(axis=0)] if sel.any() else None
+    s["periodicity_error"] = per
+    s["mean_td_offset_m"] = offs
+    s["force_N"] = f
+    return ScenarioResult(c, r, s)
+
+
+def plot(result: ScenarioResult):
+    from runlab.viz.bid_plots import plot_push
+
+    c = result.config
+    return plot_push(result.run, c.window, 2 * c.window,
+                     f"BID: {c.force:g} N along {c.axis} (Fig. 9)")  # fmt: skip

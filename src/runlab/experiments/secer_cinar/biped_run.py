@@ -1,0 +1,174 @@
+"""Closed-loop running of the full-order planar biped (Secer & Cinar, Secs. III-IV, Fig. 5).
+
+The biped runs under the task-space SLIP embedding, with or without the momentum-based foot
+placement, toward a constant apex target or the 50-step transient schedule of Fig. 5
+(:func:`runlab.biped.run`); this module adds the summary and the figures.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from runlab import biped
+from runlab.biped import BipedParams, BipedRun, ControllerParams, PlanarBiped, SimOptions
+from runlab.biped.model import TH
+from runlab.experiments.outputs import write_outputs
+from runlab.parameters import choice_param, int_param, param, validate
+from runlab.slip.params import ApexState
+from runlab.slip.schedule import transient_fig5
+from runlab.units import deg, rad
+
+
+@dataclass(frozen=True)
+class BipedRunConfig:
+    """A biped running experiment.
+
+    Attributes
+    ----------
+    speed, apex_height : float
+        Constant apex target [m/s], [m] (also the initial apex), unless ``schedule`` is
+        ``"transient"`` (Fig. 5: starts hopping in place at 0.9 m).
+    steps : int
+        Number of strides (apex to apex).
+    schedule : str
+        ``"constant"`` or ``"transient"``.
+    robot : BipedParams
+        The robot (Fig. 4 sweeps ``link_mass``).
+    controller : ControllerParams
+        Gains; ``trunk_control`` turns the momentum-based foot placement on or off.
+    sim : SimOptions
+    """
+
+    speed: float = param(2.0, unit="m/s", source="Fig. 4 grid")
+    apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True, source="Fig. 4")
+    steps: int = int_param(50, lo=1, source="Fig. 4-5: 50 strides")
+    schedule: str = choice_param("constant", ("constant", "transient"))
+    robot: BipedParams = field(default_factory=BipedParams)
+    controller: ControllerParams = field(default_factory=ControllerParams)
+    sim: SimOptions = field(default_factory=SimOptions)
+
+    def __post_init__(self) -> None:
+        validate(self)
+
+
+FULL = BipedRunConfig()
+FAST = BipedRunConfig(steps=4)
+
+
+@dataclass
+class BipedRunResult:
+    """Result of :func:`run`: the config, the library run and its summary."""
+
+    config: BipedRunConfig
+    run: BipedRun
+    summary: dict
+
+    @property
+    def sim(self):
+        """The simulation's time series (:class:`~runlab.biped.BipedResult`)."""
+        return self.run.sim
+
+    @property
+    def robot(self) -> PlanarBiped:
+        return self.run.robot
+
+
+def targets_for(config: BipedRunConfig) -> tuple[ApexState, list[ApexState]]:
+    """Initial apex and one target per stride."""
+    if config.schedule == "transient":
+        tg = transient_fig5()
+        if config.steps < len(tg):
+            tg = tg[: config.steps]
+        else:
+            tg = tg + [tg[-1]] * (config.steps - len(tg))
+        return ApexState(0.9, 0.0), tg
+    target = ApexState(config.apex_height, config.speed)
+    return target, [target] * config.steps
+
+
+def run(config: BipedRunConfig = FULL,
+        progress: Callable[[int], None] | None = None) -> BipedRunResult:  # fmt: skip
+    """Simulate ``config.steps`` strides; a fall ends the run early (see the summary)."""
+    import time
+
+    start, targets = targets_for(config)
+    wall0 = time.perf_counter()
+    r = biped.run(PlanarBiped(config.robot), targets, controller=config.controller,
+            options=config.sim, start=start, progress=progress)  # fmt: skip
+    wall = time.perf_counter() - wall0
+    return BipedRunResult(config, r, summarize(config, r, wall))
+
+
+def summarize(cfg: BipedRunConfig, r: BipedRun, wall: float) -> dict:
+    """The JSON-ready summary of a run (apex states, errors, tracking, failure)."""
+    res = r.sim
+    apexes = r.apexes()
+    pitch = [deg(a["q"][TH]) for a in apexes]
+    height = [float(a["com"][1]) for a in apexes]
+    speed = [float(a["vcom"][0]) for a in apexes]
+    targets = r.targets
+    n = len(apexes) - 1
+    h_err = [height[k] - targets[k - 1].height for k in range(1, n + 1)]
+    v_err = [speed[k] - targets[k - 1].speed for k in range(1, n + 1)]
+    # Strides completed (apexes reached) before |th| first exceeds 30 deg, from the time series.
+    beyond = np.flatnonzero(np.abs(res.q[:, TH]) > rad(30.0))
+    t30 = float(res.t[beyond[0]]) if beyond.size else None
+    over30 = None if t30 is None else sum(1 for a in apexes[1:] if a["t"] < t30)
+    fr = res.friction_ratio
+    from_15 = slice(15, None)
+    stance = res.tracking_errors()
+    f = res.failure
+    return {
+        "config": {
+            "speed_m_per_s": cfg.speed, "apex_height_m": cfg.apex_height, "steps": cfg.steps,
+            "link_mass_kg": cfg.robot.link_mass, "trunk_control": cfg.controller.trunk_control,
+            "schedule": cfg.schedule, "control_rate_hz": 1.0 / cfg.sim.dt,
+            "eigenvalues": list(cfg.controller.eigenvalues),
+        },
+        "steps_completed": n,
+        "fell": r.fell,
+        "failure_reason": f.reason if f else None,
+        "failure_message": f.message if f else None,
+        "failure_time_s": f.time if f else None,
+        "apex_pitch_deg": pitch,
+        "apex_height": height,
+        "apex_speed": speed,
+        "target_height": [t.height for t in targets[:n]],
+        "target_speed": [t.speed for t in targets[:n]],
+        "apex_height_error_max_m": max(map(abs, h_err), default=0.0),
+        "apex_speed_error_max_m_per_s": max(map(abs, v_err), default=0.0),
+        "apex_pitch_max_deg_from_step_15": max(map(abs, pitch[from_15]), default=None),
+        "steps_before_pitch_30deg": over30,
+        "time_to_pitch_30deg_s": t30,
+        "dx_u_m": [s.dx_u for s in r.strides[: cfg.steps]],
+        "com_tracking_rms_m": float(np.sqrt(np.mean(stance**2))) if stance.size else None,
+        "max_friction_ratio": float(np.nanmax(fr)) if np.any(np.isfinite(fr)) else 0.0,
+        "max_constraint_drift_m": res.max_constraint_drift,
+        "max_touchdown_foot_error_m": max(map(abs, r.foot_errors), default=0.0),
+        "sim_time_s": res.sim_time_s,
+        "wall_time_s": wall,
+        "real_time_factor": res.sim_time_s / wall if wall > 0 else None,
+    }  # fmt: skip
+
+
+def plot(result: BipedRunResult) -> dict:
+    """``{"apex": apex states per stride (Fig. 5), "forces": torques, ground force, pitch}``."""
+    from runlab.viz.biped_plots import plot_apex, plot_forces
+
+    return {"apex": plot_apex(result), "forces": plot_forces(result)}
+
+
+def write(result: BipedRunResult, out_dir: str | Path, stem: str = "biped_run",
+          animate: str | Path | None = None) -> dict:  # fmt: skip
+    """Write the figures (``<stem>_apex.png``, ``<stem>_forces.png``), the summary
+    (``<stem>.json``) and optionally an animation; returns the paths."""
+    paths = write_outputs(plot(result), result.summary, out_dir, stem)
+    if animate is not None:
+        from runlab.viz.animate import animate_biped
+
+        paths["animation"] = str(animate_biped(result.run, animate))
+    return paths

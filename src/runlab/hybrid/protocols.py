@@ -1,0 +1,70 @@
+"""The interfaces that connect runlab's layers (typed protocols, nothing to inherit).
+
+- A :class:`StridePlan` is one planned stride of a template: the COM path in world
+  coordinates, its event times and the foot position. :class:`runlab.slip.SlipStep` is one.
+- A :class:`StepPlanner` makes the next plan from the measured state at a stride boundary
+  (dead-beat SLIP with momentum-based foot placement, TSLIP-VPPC, ...).
+- A :class:`Controller` decides actuator commands from the measured state and the contact
+  mode; it never integrates the plant.
+- A :class:`Plant` integrates the physics over one control period under held commands.
+
+The same controller then runs on runlab's plant, on another engine or from a user's loop.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+
+@runtime_checkable
+class StridePlan(Protocol):
+    """One planned stride, apex to apex, with times from the starting apex [s]."""
+
+    t_touchdown: float
+    t_liftoff: float
+    t_apex: float
+    foot_x: float
+
+    def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """COM position [m], velocity [m/s] and acceleration [m/s^2] at stride time ``t``."""
+        ...
+
+
+@runtime_checkable
+class StepPlanner(Protocol):
+    """Makes the next stride plan from the measured apex state."""
+
+    def plan(self, measured_state: Any) -> StridePlan:
+        """The plan of the coming stride."""
+        ...
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """A feedback controller stepped by a simulator (or a robot's loop).
+
+    ``start`` is called once at the initial state, ``control`` at every tick with the
+    contact ``mode`` (-1 flight, else the stance leg), and ``notify`` at contact events
+    (``"touchdown"``, ``"liftoff"``, ``"apex"``).
+    """
+
+    def start(self, t: float, q: np.ndarray, v: np.ndarray) -> None: ...
+
+    def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray: ...
+
+    def notify(self, event: str, t: float, q: np.ndarray, v: np.ndarray, leg: int) -> None: ...
+
+
+@runtime_checkable
+class Plant(Protocol):
+    """Mode-dependent dynamics of a hybrid system under a held input."""
+
+    def accel(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray,
+              mode: int) -> tuple[np.ndarray, np.ndarray]: ...  # fmt: skip
+
+    def rk4(self, q: np.ndarray, v: np.ndarray, h: float, tau: np.ndarray,
+            mode: int) -> tuple[np.ndarray, np.ndarray]: ...  # fmt: skip
+
+    def events(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, mode: int) -> np.ndarray: ...

@@ -1,0 +1,1 @@
+"""Makes ``tests/support`` (shared helpers and independent reference models) importable."""

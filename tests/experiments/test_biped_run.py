@@ -1,0 +1,117 @@
+"""The biped issue's acceptance runs (issue 3, "Done when"), on the paper's robot.
+
+Trunk control ON, ``m_l = 0.5 kg``, 0.8 m apex: 50 strides at 0-4 m/s with no fall, apex
+pitch under 0.5 deg from stride 15 on, apex height within 1 cm and speed within 0.05 m/s of
+the targets; the Fig. 5 transient without a fall; trunk control OFF: COM tracking under
+5 mm while the pitch drifts. Each 50-stride run takes about 3 s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from runlab.biped import BipedParams, ControllerParams
+from runlab.experiments.secer_cinar.biped_run import BipedRunConfig, run
+
+
+def check_running(s: dict, steps: int) -> None:
+    assert not s["fell"], s["failure_message"]
+    assert s["steps_completed"] == steps
+    assert s["apex_height_error_max_m"] < 0.01
+    assert s["apex_speed_error_max_m_per_s"] < 0.05
+    assert s["com_tracking_rms_m"] < 5e-3
+    assert s["max_friction_ratio"] < 1.0
+    assert s["max_constraint_drift_m"] < 1e-6
+
+
+def check_events(result) -> None:
+    """One touchdown, one liftoff and one apex per stride, in that order; no re-contacts."""
+    body = [k for _, k, _ in result.sim.events if k in ("touchdown", "liftoff")]
+    assert body == ["touchdown", "liftoff"] * (len(body) // 2)
+    legs = [leg for _, k, leg in result.sim.events if k == "touchdown"]
+    assert legs == [i % 2 for i in range(len(legs))]  # the legs alternate
+    assert len(result.run.strides) == body.count("liftoff") + 1  # one decision per apex
+
+
+def _run(speed: float, steps: int = 50, link_mass: float = 0.5, trunk_control: bool = True):
+    return run(BipedRunConfig(speed=speed, apex_height=0.8, steps=steps,
+                              robot=BipedParams(link_mass=link_mass),
+                              controller=ControllerParams(trunk_control=trunk_control)))
+
+
+@pytest.mark.parametrize("speed", [0.0, 1.0, 2.0, 3.0, 4.0])
+def test_running_with_trunk_control_50_strides(speed):
+    r = _run(speed)
+    s = r.summary
+    check_running(s, 50)
+    check_events(r)
+    assert s["apex_pitch_max_deg_from_step_15"] < 0.5
+
+
+def test_fig5_transient_runs_50_strides():
+    r = run(BipedRunConfig(schedule="transient", steps=50))
+    s = r.summary
+    check_running(s, 50)
+    check_events(r)
+    # Every stride meets its own target, not just the last one.
+    np.testing.assert_allclose(s["apex_height"][1:], s["target_height"], atol=0.01)
+    np.testing.assert_allclose(s["apex_speed"][1:], s["target_speed"], atol=0.05)
+
+
+def test_trunk_control_off_tracks_the_slip_while_the_pitch_drifts():
+    r = _run(2.0, steps=60, trunk_control=False)
+    s = r.summary
+    assert s["com_tracking_rms_m"] < 5e-3
+    n30 = s["steps_before_pitch_30deg"]
+    assert n30 is not None and 10 < n30 < 60
+    # Until the pitch grows large, the apex targets are met: tracking ignores the trunk.
+    h = np.array(s["apex_height"][1 : n30 + 1])
+    v = np.array(s["apex_speed"][1 : n30 + 1])
+    assert np.max(np.abs(h - 0.8)) < 0.01 and np.max(np.abs(v - 2.0)) < 0.05
+    pitch = np.abs(s["apex_pitch_deg"][1 : n30 + 1])
+    assert np.all(np.diff(pitch) > 0)  # monotone drift
+    assert pitch[-1] <= 30.0 < math.degrees(np.max(np.abs(r.sim.q[:, 2])))
+
+
+def test_normal_force_is_kept_positive_while_loading():
+    """``min_load``: in the first half of each stance the foot carries >= 2% of the weight."""
+    r = _run(3.0, steps=6)
+    res, ctrl = r.sim, r.config.controller
+    weight = r.robot.total_mass * r.robot.params.gravity
+    events = [(t, k) for t, k, _ in res.events if k in ("touchdown", "liftoff")]
+    checked = 0
+    for (t_td, k1), (t_lo, k2) in zip(events[::2], events[1::2], strict=False):
+        assert (k1, k2) == ("touchdown", "liftoff")
+        first_half = (res.t > t_td) & (res.t < 0.5 * (t_td + t_lo)) & (res.mode >= 0)
+        assert np.all(res.force[first_half, 1] >= ctrl.min_load * weight * (1 - 1e-6))
+        checked += int(first_half.sum())
+    assert checked > 100
+
+
+def test_heavy_legs_at_4_m_s_and_the_commanded_friction_cone():
+    """Fig. 4's heaviest legs (m_l = 2.5 kg) at its top speed: no fall, the legs keep away
+    from full extension, and the commanded ground force stays in the controller's cone."""
+    r = _run(4.0, steps=10, link_mass=2.5)
+    s = r.summary
+    check_running(s, 10)
+    check_events(r)
+    res = r.sim
+    stance = res.mode >= 0
+    mu_c = r.config.controller.command_friction
+    assert np.all(np.abs(res.force[stance, 0]) <= mu_c * res.force[stance, 1] + 1e-6)
+    legs = [np.linalg.norm(r.robot.foot_position(q, leg) - q[:2]) for q in res.q[::5]
+            for leg in (0, 1)]  # fmt: skip
+    assert max(legs) < 0.9  # 1.0 m is full extension
+
+
+def test_swing_foot_stays_within_reach_at_4_m_s():
+    r = _run(4.0, steps=6)
+    res, robot = r.sim, r.robot
+    flight = res.mode < 0
+    reach = r.config.controller.swing_reach
+    off = [abs(robot.com(q)[0] - robot.foot_position(q, leg)[0]) for q in res.q[flight][::3]
+           for leg in (0, 1)]  # fmt: skip
+    assert max(off) < reach + 0.05  # the tracking error on top of the path is small
