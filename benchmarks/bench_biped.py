@@ -14,9 +14,9 @@ import time
 
 import numpy as np
 
-from runlab.biped import PlanarBiped
-from runlab.biped.controller import SlipEmbeddingController, initial_state
-from runlab.biped.simulate import FLIGHT, CompiledPlant, PinocchioPlant, SimOptions, simulate
+from runlab.biped import BipedDynamics, PlanarBiped, SimOptions, default_controller, initial_state
+from runlab.biped.dynamics import FLIGHT
+from runlab.biped.simulate import simulate
 from runlab.slip import ApexState
 
 APEX = ApexState(0.8, 2.0)
@@ -33,10 +33,10 @@ def median_us(fn, n: int = 2000) -> float:
 
 
 def closed_loop(robot: PlanarBiped, dynamics: str):
-    ctrl = SlipEmbeddingController(robot, [APEX] * 20, dynamics=dynamics)
+    ctrl = default_controller(robot, [APEX] * 20, dynamics=dynamics)
     q0, v0 = initial_state(robot, APEX)
     res = simulate(robot, ctrl, q0, v0, T_END, options=SimOptions(dynamics=dynamics))
-    assert res.failure is None, res.failure_message
+    assert res.failure is None, res.failure.message
     return res, ctrl
 
 
@@ -53,10 +53,10 @@ def breakdown(robot: PlanarBiped) -> dict[str, float]:
         return sum(v[3] for (f, _, n), v in st.stats.items() if n == fn_name and file_part in f)
 
     control = cum("torque", "simulate.py")
-    terms = cum("terms", "kernel.py")
-    planning = cum("_plan_stride", "controller.py")
-    integ = cum("rk4", "simulate.py") + cum("locate", "simulate.py") + cum("impact", "simulate.py")
-    events = cum("events", "simulate.py")
+    terms = cum("terms", "dynamics.py")
+    planning = cum("deadbeat_step", "deadbeat.py") + cum("simulate_step", "return_map.py")
+    integ = cum("rk4", "dynamics.py") + cum("locate", "dynamics.py") + cum("impact", "dynamics.py")
+    events = cum("events", "dynamics.py")
     return {
         "controller (all)": control,
         "  of which model terms": terms,
@@ -86,7 +86,7 @@ def main() -> None:
     res, ctrl = closed_loop(robot, "compiled")
     j = int(np.flatnonzero(res.mode >= 0)[5])
     q, v, tau = res.q[j], res.v[j], res.tau[j]
-    fast, ref = CompiledPlant(robot), PinocchioPlant(robot)
+    fast, ref = BipedDynamics(robot, "compiled"), BipedDynamics(robot, "pinocchio")
     print("\n# per call, median [us]            compiled   pinocchio")
     rows = [
         ("model terms (controller)", lambda: ctrl._terms(q, v), lambda: robot.terms(q, v)),

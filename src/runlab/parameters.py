@@ -58,9 +58,13 @@ def param(
     doc
         One-line description.
     """
-    meta = {"kind": "float", "unit": unit, "lo": lo, "hi": hi, "lo_open": lo_open,
-            "hi_open": hi_open, "source": source, "doc": doc}  # fmt: skip
-    return _field(default, meta)
+    return _field(default, _float_meta("float", unit, lo, hi, lo_open, hi_open, source, doc))
+
+
+def _float_meta(kind: str, unit: str, lo: float, hi: float, lo_open: bool, hi_open: bool,
+                source: str, doc: str, **extra: Any) -> dict[str, Any]:  # fmt: skip
+    return {"kind": kind, "unit": unit, "lo": lo, "hi": hi, "lo_open": lo_open,
+            "hi_open": hi_open, "source": source, "doc": doc, **extra}  # fmt: skip
 
 
 def int_param(default: int, *, lo: int | None = None, hi: int | None = None, unit: str = "1",
@@ -85,24 +89,14 @@ def choice_param(default: str, choices: Sequence[str], *, source: str = "",
     return _field(default, meta)
 
 
-def tuple_param(
-    default: tuple[float, ...],
-    *,
-    unit: str,
-    length: int | None = None,
-    min_length: int = 1,
-    lo: float = -math.inf,
-    hi: float = math.inf,
-    lo_open: bool = False,
-    hi_open: bool = False,
-    source: str = "",
-    doc: str = "",
-) -> Any:
+def tuple_param(default: tuple[float, ...], *, unit: str, length: int | None = None,
+                min_length: int = 1, lo: float = -math.inf, hi: float = math.inf,
+                lo_open: bool = False, hi_open: bool = False, source: str = "",
+                doc: str = "") -> Any:  # fmt: skip
     """Declare a tuple of bounded finite floats: exactly ``length`` of them, or at least
     ``min_length`` when ``length`` is None. Lists are accepted and stored as tuples."""
-    meta = {"kind": "tuple", "unit": unit, "length": length, "min_length": min_length,
-            "lo": lo, "hi": hi, "lo_open": lo_open, "hi_open": hi_open, "source": source,
-            "doc": doc}  # fmt: skip
+    meta = _float_meta("tuple", unit, lo, hi, lo_open, hi_open, source, doc, length=length,
+                       min_length=min_length)  # fmt: skip
     return _field(tuple(default), meta)
 
 

@@ -96,14 +96,14 @@ def test_without_projection_force_is_the_plan():
 def test_failure_stops_with_reason_time_and_state_no_nan():
     run = simulate(BIDParams(), duration=4.0, external_force=(0.0, 0.0, -3000.0))
     assert run.fell
-    assert run.failure_reason in {"com_below_floor", "touchdown_below_floor",
+    assert run.failure.reason in {"com_below_floor", "touchdown_below_floor",
                                   "infeasible_vertical_plan"}  # fmt: skip
-    assert 0 < run.failure_time < 4.0
-    assert np.all(np.isfinite(run.failure_state))
+    assert 0 < run.failure.time < 4.0
+    assert np.all(np.isfinite(run.failure.state))
     for a in (run.pos, run.vel, run.force_leg, run.force_cmd, run.cmp, run.feet):
         assert np.all(np.isfinite(a))
     s = run.summary()
-    assert s["fell"] and s["failure_reason"] == run.failure_reason
+    assert s["fell"] and s["failure_reason"] == run.failure.reason
 
 
 def test_hops_in_place_periodically():

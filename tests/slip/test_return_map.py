@@ -25,7 +25,7 @@ from runlab.slip import (
     return_map,
     simulate_step,
 )
-from runlab.slip.model import apex_energy, fall_to_touchdown, leg_force, stance_energy
+from runlab.slip.model import apex_energy, leg_force, stance_energy
 
 HUMAN = SlipParams.human()
 ROBOT = SlipParams.robot()
@@ -305,7 +305,7 @@ def test_com_state_interpolation_matches_reference(case: str, d: float) -> None:
 
 @pytest.mark.parametrize(("case", "d"), [("human-1m-5ms", 0.0), *DAMPED])
 def test_com_state_at_equals_the_vectorised_dense_output(case: str, d: float) -> None:
-    """The compiled scalar path is the same interpolation as ``com_state``, and clamps."""
+    """The compiled scalar path gives the numbers of ``com_state``, and clamps."""
     p, apex, a = CASES[case]
     step = simulate_step(p, apex, d, a, x0=0.3)
     ts = np.concatenate([np.linspace(0.0, step.t_apex, 401), step.t_touchdown + step.stance_t,
@@ -313,13 +313,16 @@ def test_com_state_at_equals_the_vectorised_dense_output(case: str, d: float) ->
     ts = np.clip(ts, 0.0, step.t_apex)
     pos, vel, acc = step.com_state(ts)
     for i, t in enumerate(ts):
-        p1, v1, a1 = step.com_state_at(t)
-        np.testing.assert_allclose(p1, pos[i], rtol=0, atol=1e-12)
-        np.testing.assert_allclose(v1, vel[i], rtol=0, atol=1e-11)
-        np.testing.assert_allclose(a1, acc[i], rtol=1e-12, atol=1e-9)
-    end = step.com_state(step.t_apex)
-    for got, want in zip(step.com_state_at(step.t_apex + 1.0), end, strict=True):
-        np.testing.assert_allclose(got, want, atol=1e-12)
+        for got, want in zip(step.com_state_at(t), (pos, vel, acc), strict=True):
+            assert np.array_equal(got, want[i])
+    # Any shape of times: t.shape + (2,).
+    grid = ts[: ts.size // 6 * 6].reshape(2, 3, -1)
+    for got, want in zip(step.com_state(grid), (pos, vel, acc), strict=True):
+        assert got.shape == (*grid.shape, 2)
+        assert np.array_equal(got.reshape(-1, 2), want[: grid.size])
+    for t_out, t_in in [(-1.0, 0.0), (step.t_apex + 1.0, step.t_apex)]:
+        for got, want in zip(step.com_state_at(t_out), step.com_state(t_in), strict=True):
+            assert np.array_equal(got, want)
 
 
 def test_com_state_flight_is_ballistic() -> None:
@@ -469,12 +472,6 @@ def test_reversal_check_is_on_sign_change_only() -> None:
 @pytest.mark.parametrize(
     ("factory", "name"),
     [
-        (lambda: SlipParams(mass=0), "SlipParams.mass"),
-        (lambda: SlipParams(stiffness=-1), "SlipParams.stiffness"),
-        (lambda: SlipParams(rest_length=0), "SlipParams.rest_length"),
-        (lambda: SlipParams(mass=float("nan")), "SlipParams.mass"),
-        (lambda: ApexState(height=float("inf"), speed=1.0), "ApexState.height"),
-        (lambda: ApexState(height=1.0, speed=-float("inf")), "ApexState.speed"),
         # Apex below the touchdown height l0 sin(a) = sin(1.2) = 0.932.
         (lambda: return_map(HUMAN, ApexState(0.9, 3.0), 0.0, 1.2), "apex.height"),
         (lambda: simulate_step(HUMAN, ApexState(0.9, 3.0), 0.0, 1.2), "apex.height"),
@@ -502,10 +499,9 @@ def test_apex_at_touchdown_height_is_valid() -> None:
     """Touchdown right at the apex (zero fall) is allowed: l0 sin(a) == y0."""
     a = 1.2
     apex = ApexState(HUMAN.rest_length * math.sin(a), 4.0)
-    t_td, s_td = fall_to_touchdown(HUMAN, apex, a)
-    assert t_td == 0.0 and s_td[3] == 0.0
     step = simulate_step(HUMAN, apex, 0.0, a)
-    assert step.t_touchdown == 0.0
+    assert step.t_touchdown == 0.0 and step.touchdown_state[3] == 0.0
+    assert return_map(HUMAN, apex, 0.0, a) == step.next_apex
 
 
 def test_com_state_rejects_times_outside_step() -> None:

@@ -112,22 +112,31 @@ def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.nd
 
 # ------------------------------------------------------------------ compiled kernels
 @jit
-def desired_leg_force(ts: float, plan: np.ndarray, m: float, g: float):
+def desired_leg_force(ts: float, pz: np.ndarray, px: np.ndarray, py: np.ndarray, m: float,
+                      g: float) -> tuple[float, float, float]:  # fmt: skip
     """Desired leg force ``F_leg,des(t_s)`` [N] of a stance plan, Eq. (28) with Eq. (1).
 
-    ``m (acc_plan(t_s) + [0, 0, g])`` with ``plan`` = ``pz`` (5), ``px`` (6), ``py`` (6) in
+    ``m (acc_plan(t_s) + [0, 0, g])`` for the plan ``pz`` (5,), ``px``, ``py`` (6,) in
     ascending powers of the stance time ``ts`` [s]; ``m`` [kg], ``g`` [m/s^2].
     """
-    ax = poly(plan[5:11], ts, 2)
-    ay = poly(plan[11:17], ts, 2)
-    az = poly(plan[0:5], ts, 2)
+    ax = poly(px, ts, 2)
+    ay = poly(py, ts, 2)
+    az = poly(pz, ts, 2)
     return m * ax, m * ay, m * (az + g)
 
 
 @jit
-def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float):
+def stance_plan(cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Views ``(pz, px, py)`` of the stance plan in ``cs`` (they follow every re-plan)."""
+    plan = cs[CS_PLAN : CS_PLAN + 17]
+    return plan[0:5], plan[5:11], plan[11:17]
+
+
+@jit
+def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, float, float]:
     """The commanded leg force [N] at stance time ``ts`` [s] of the current plan, Eq. (28)."""
-    return desired_leg_force(ts, cs[CS_PLAN : CS_PLAN + 17], cp[CP_M], cp[CP_G])
+    pz, px, py = stance_plan(cs)
+    return desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
 
 
 @jit
@@ -149,9 +158,12 @@ def _set_target(cs, leg, x, y):
 @jit
 def _swing(cs, leg, t, z_floor):
     i = 2 * leg
-    swing_reference(cs[CS_LIFTOFF + i : CS_LIFTOFF + i + 2], cs[CS_T_LIFTOFF + leg],
-                    cs[CS_TARGET + i : CS_TARGET + i + 2], cs[CS_T_ARRIVE + leg], t, z_floor,
-                    cs[CS_FEET + 3 * leg : CS_FEET + 3 * leg + 3])  # fmt: skip
+    x, y, z = swing_reference(cs[CS_LIFTOFF + i], cs[CS_LIFTOFF + i + 1], cs[CS_T_LIFTOFF + leg],
+                              cs[CS_TARGET + i], cs[CS_TARGET + i + 1], cs[CS_T_ARRIVE + leg], t,
+                              z_floor)  # fmt: skip
+    cs[CS_FEET + 3 * leg] = x
+    cs[CS_FEET + 3 * leg + 1] = y
+    cs[CS_FEET + 3 * leg + 2] = z
 
 
 @jit
@@ -186,14 +198,13 @@ def controller_tick(
     re-plan (Sec. III-F), update both foot targets and swing references. In stance: the swing
     reference of the other foot. Returns 0, or the planner's status code of a failed re-plan.
     """
-    tick = cs[CS_TICK : CS_TICK + 7]
-    tick[0] = t
-    tick[1] = nom_x
-    tick[2] = nom_y
-    tick[3] = vx
-    tick[4] = vy
-    tick[5] = phi
-    tick[6] = yaw
+    cs[CS_TICK] = t
+    cs[CS_TICK + 1] = nom_x
+    cs[CS_TICK + 2] = nom_y
+    cs[CS_TICK + 3] = vx
+    cs[CS_TICK + 4] = vy
+    cs[CS_TICK + 5] = phi
+    cs[CS_TICK + 6] = yaw
     leg = int(cs[CS_LEG])
     other = 1 - leg
     if cs[CS_PHASE] == STANCE:

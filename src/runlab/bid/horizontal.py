@@ -28,7 +28,7 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.bid.params import BIDParams
-from runlab.bid.poly import poly, poly_plus
+from runlab.bid.poly import poly
 from runlab.bid.vertical import InfeasiblePlan, _finite
 from runlab.errors import InvalidParameter
 
@@ -52,7 +52,7 @@ def horizontal_boundary_matrix(T_s: float, T_f: float) -> np.ndarray:
 @jit
 def cmp_at(t: float, pchi: np.ndarray, pz: np.ndarray, z_floor: float, g: float) -> float:
     """CMP coordinate ``chi_int(t)`` of a plan at an interior stance time, Eq. (21)."""
-    fz = poly_plus(pz, t, 2, g)  # leg force per unit mass, zddot + g
+    fz = poly(pz, t, 2, g)  # leg force per unit mass, zddot + g
     return poly(pchi, t, 0) - (poly(pz, t, 0) - z_floor) * poly(pchi, t, 2) / fz
 
 
@@ -118,7 +118,7 @@ def horizontal_coefficients(
     sbb = 0.0
     for i in range(n):
         t = (i + 0.5) * T / n
-        fz = poly_plus(pz, t, 2, g)
+        fz = poly(pz, t, 2, g)
         if not fz > 0.0:
             return 2, math.nan, math.nan
         h = (poly(pz, t, 0) - z_floor) / fz

@@ -26,6 +26,8 @@ import numpy as np
 from runlab._jit import jit
 from runlab.bid import plant
 from runlab.bid.controller import (
+    CP_G,
+    CP_M,
     CP_T_S,
     CS_FEET,
     CS_FOOT,
@@ -40,8 +42,9 @@ from runlab.bid.controller import (
     controller_advance,
     controller_tick,
     controller_touchdown,
+    desired_leg_force,
     guard_height,
-    stance_force,
+    stance_plan,
 )
 from runlab.bid.horizontal import cmp_limit
 from runlab.bid.params import BIDParams
@@ -85,42 +88,38 @@ S_SIZE = 38
 
 
 @jit
-def _record_tick(row, s, cs, cp, m, g, z_floor, projection):
-    """Record the state, the controller's outputs and the plant's leg force at a tick."""
+def _record_tick(rec, k, s, cs, cp, plan, foot, m, g, z_floor, projection):
+    """Record the state, the controller's outputs and the plant's leg force at tick ``k``."""
     for i in range(6):
-        row[R_STATE + i] = s[i]
-    row[R_PHASE] = cs[CS_PHASE]
-    row[R_LEG] = cs[CS_LEG]
+        rec[k, R_STATE + i] = s[i]
+    rec[k, R_PHASE] = cs[CS_PHASE]
+    rec[k, R_LEG] = cs[CS_LEG]
     for i in range(6):
-        row[R_FEET + i] = cs[CS_FEET + i]
+        rec[k, R_FEET + i] = cs[CS_FEET + i]
     for i in range(4):
-        row[R_TARGETS + i] = cs[CS_TARGET + i]
+        rec[k, R_TARGETS + i] = cs[CS_TARGET + i]
     leg = int(cs[CS_LEG])
     if cs[CS_PHASE] != STANCE:  # flight: no force; the CMP column holds the next foot target
-        for i in range(6):
-            row[R_FCMD + i] = 0.0
-        row[R_CMP] = cs[CS_TARGET + 2 * leg]
-        row[R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
+        rec[k, R_CMP] = cs[CS_TARGET + 2 * leg]
+        rec[k, R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
         return
+    pz, px, py = plan
     ts = cs[CS_TS]
-    fdx, fdy, fdz = stance_force(cs, cp, ts)
-    foot = cs[CS_FOOT : CS_FOOT + 3]
+    fdx, fdy, fdz = desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
     fax, fay, faz = applied_leg_force(fdx, fdy, fdz, s[0], s[1], s[2], foot, projection)
-    row[R_FCMD] = fdx
-    row[R_FCMD + 1] = fdy
-    row[R_FCMD + 2] = fdz
-    row[R_FAPP] = fax
-    row[R_FAPP + 1] = fay
-    row[R_FAPP + 2] = faz
+    rec[k, R_FCMD] = fdx
+    rec[k, R_FCMD + 1] = fdy
+    rec[k, R_FCMD + 2] = fdz
+    rec[k, R_FAPP] = fax
+    rec[k, R_FAPP + 1] = fay
+    rec[k, R_FAPP + 2] = faz
     if faz > 1e-9 * m * g:  # CMP of the applied force
         h = (s[2] - z_floor) / faz
-        row[R_CMP] = s[0] - fax * h
-        row[R_CMP + 1] = s[1] - fay * h
+        rec[k, R_CMP] = s[0] - fax * h
+        rec[k, R_CMP + 1] = s[1] - fay * h
     else:  # force vanishes at TD and TO: the limit of the plan's CMP (Eq. 21)
-        plan = cs[CS_PLAN : CS_PLAN + 17]
-        T_s = cp[CP_T_S]
-        row[R_CMP] = cmp_limit(ts, T_s, plan[5:11], plan[0:5], z_floor)
-        row[R_CMP + 1] = cmp_limit(ts, T_s, plan[11:17], plan[0:5], z_floor)
+        rec[k, R_CMP] = cmp_limit(ts, cp[CP_T_S], px, pz, z_floor)
+        rec[k, R_CMP + 1] = cmp_limit(ts, cp[CP_T_S], py, pz, z_floor)
 
 
 @jit
@@ -162,6 +161,11 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
     """
     work = np.zeros((5, 6))
     f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
+    plan = stance_plan(cs)  # views into cs, made once: slicing per call costs refcounting
+    pz, px, py = plan
+    foot = cs[CS_FOOT : CS_FOOT + 3]
+    mc = cp[CP_M]
+    gc = cp[CP_G]
     ns = 0
     na = 0
     status = 0
@@ -175,7 +179,7 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
         if status != 0:
             t_fail = t
             break
-        _record_tick(rec[k], s, cs, cp, m, g, z_floor, projection)
+        _record_tick(rec, k, s, cs, cp, plan, foot, m, g, z_floor, projection)
         if k == nsteps:
             break
         # ---------------- plant over [t, t + dt]
@@ -203,8 +207,10 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
                 ts = cs[CS_TS]
                 h = min(rem, cp[CP_T_S] - ts)
                 for j in range(3):  # nodes ts, ts + 0.5 h, ts + h: (0.5 j) h is exact
-                    f_leg[j, 0], f_leg[j, 1], f_leg[j, 2] = stance_force(cs, cp, ts + 0.5 * j * h)
-                foot = cs[CS_FOOT : CS_FOOT + 3]
+                    fx, fy, fz = desired_leg_force(ts + 0.5 * j * h, pz, px, py, mc, gc)
+                    f_leg[j, 0] = fx
+                    f_leg[j, 1] = fy
+                    f_leg[j, 2] = fz
                 stance_rk4(s, h, f_leg, foot, fe, m, g, projection, work)
                 tt += h
                 rem -= h

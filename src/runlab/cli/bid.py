@@ -7,7 +7,7 @@ import json
 import math
 import sys
 
-from runlab.cli.common import Parser, add_output_args, emit, progress
+from runlab.cli.common import add_output_args, command, emit, group, progress
 from runlab.experiments.registry import BID_SCENARIOS
 
 
@@ -51,24 +51,16 @@ def _cmd_max_down_force(args: argparse.Namespace) -> int:
 
 def add_commands(sub) -> None:
     """The ``bid`` command group."""
-    bid = sub.add_parser("bid", help="3D point-mass running with the BID controller")
-    bsub = bid.add_subparsers(dest="bid_command", metavar="SUBCOMMAND", parser_class=Parser)
-    run = bsub.add_parser(
-        "run",
-        help="run one BID scenario (figure + JSON summary)",
-        description="Run a scenario of Englsberger et al. (Figs. 7-12) on the point-mass biped.",
-    )
+    bsub = group(sub, "bid", "3D point-mass running with the BID controller")
+    run = command(bsub, "run", "run one BID scenario (figure + JSON summary)", _cmd_run,
+                  "Run a scenario of Englsberger et al. (Figs. 7-12) on the point-mass biped.")
     run.add_argument("--scenario", required=True, choices=sorted(BID_SCENARIOS),
                      help="which study to run")  # fmt: skip
     run.add_argument("--plot", help="figure path [default: OUT/bid_<scenario>.png]")
     add_output_args(run)
     run.add_argument("--fast", action="store_true", help="short settings (as in the tests)")
-    run.set_defaults(func=_cmd_run)
-    mdf = bsub.add_parser(
-        "max-down-force",
-        help="bisect the largest continuous downward force [N] survived for 10 s",
-    )
+    mdf = command(bsub, "max-down-force", "bisect the largest continuous downward force [N] "
+                  "survived for 10 s", _cmd_max_down_force)  # fmt: skip
     mdf.add_argument("--plot", help="figure path [default: OUT/bid_max_down_force.png]")
     add_output_args(mdf)
     mdf.add_argument("--fast", action="store_true", help="2 s hold, 25 N tolerance")
-    mdf.set_defaults(func=_cmd_max_down_force)

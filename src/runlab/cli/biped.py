@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from runlab.cli.common import Parser, add_output_args, emit, integer, param_flag, progress
+from runlab.cli.common import add_output_args, command, emit, group, integer, param_flag, progress
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -57,14 +57,11 @@ def add_commands(sub) -> None:
     from runlab.experiments.secer_cinar.biped_run import BipedRunConfig
     from runlab.experiments.secer_cinar.fig4_sweep import SweepConfig
 
-    biped = sub.add_parser("biped", help="full-order planar biped running SLIP-like")
-    bsub = biped.add_subparsers(dest="biped_command", metavar="SUBCOMMAND", parser_class=Parser)
-    run = bsub.add_parser(
-        "run",
-        help="simulate the biped under SLIP embedding and trunk control",
-        description="Simulate the ATRIAS-like planar biped (Secer & Cinar) tracking dead-beat "
-        "SLIP strides, with the momentum-based foot placement keeping the trunk upright.",
-    )
+    bsub = group(sub, "biped", "full-order planar biped running SLIP-like")
+    run = command(bsub, "run", "simulate the biped under SLIP embedding and trunk control",
+                  _cmd_run, "Simulate the ATRIAS-like planar biped (Secer & Cinar) tracking "
+                  "dead-beat SLIP strides, with the momentum-based foot placement keeping the "
+                  "trunk upright.")  # fmt: skip
     param_flag(run, "--speed", BipedRunConfig, "speed", "target apex speed")
     param_flag(run, "--apex-height", BipedRunConfig, "apex_height", "target apex COM height")
     param_flag(run, "--steps", BipedRunConfig, "steps", "strides")
@@ -77,14 +74,11 @@ def add_commands(sub) -> None:
                "closed-loop eigenvalues of the trunk PID")  # fmt: skip
     add_output_args(run)
     run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
-    run.set_defaults(func=_cmd_run)
 
-    sw = bsub.add_parser(
-        "sweep",
-        help="steady-state pitch deviation over speeds and link masses (Fig. 4)",
-        description="Run the biped at constant apex targets over a grid of speeds and link "
-        "masses and report the largest apex pitch after the first strides (Fig. 4).",
-    )
+    sw = command(bsub, "sweep", "steady-state pitch deviation over speeds and link masses "
+                 "(Fig. 4)", _cmd_sweep, "Run the biped at constant apex targets over a grid of "
+                 "speeds and link masses and report the largest apex pitch after the first "
+                 "strides (Fig. 4).")  # fmt: skip
     param_flag(sw, "--speeds", SweepConfig, "speeds", "apex speed targets")
     param_flag(sw, "--link-masses", SweepConfig, "link_masses", "link masses")
     param_flag(sw, "--apex-height", SweepConfig, "apex_height", "apex height target")
@@ -94,4 +88,3 @@ def add_commands(sub) -> None:
     sw.add_argument("--no-trunk-control", action="store_true")
     param_flag(sw, "--jobs", SweepConfig, "jobs", "worker processes", type=integer("--jobs"))
     add_output_args(sw)
-    sw.set_defaults(func=_cmd_sweep)

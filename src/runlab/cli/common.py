@@ -102,6 +102,19 @@ def progress(total: int, description: str, enabled: bool = True):
         yield lambda n: bar.update(task, completed=n)
 
 
+def command(sub, name: str, text: str, func: Callable, description: str | None = None):
+    """Add subcommand ``name`` (help ``text``) that runs ``func(args)``; returns its parser."""
+    ap = sub.add_parser(name, help=text, description=description or text)
+    ap.set_defaults(func=func)
+    return ap
+
+
+def group(sub, name: str, text: str):
+    """Add a command group ``name``; returns the subparsers of its commands."""
+    ap = sub.add_parser(name, help=text)
+    return ap.add_subparsers(dest=f"{name}_command", metavar="SUBCOMMAND", parser_class=Parser)
+
+
 def add_output_args(parser: argparse.ArgumentParser) -> None:
     """The ``--out`` folder and ``--json`` flag every run command has."""
     parser.add_argument("--out", default="results", help="output folder [default: results]")

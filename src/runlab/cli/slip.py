@@ -6,7 +6,16 @@ import argparse
 import json
 import sys
 
-from runlab.cli.common import Parser, add_output_args, emit, finite, integer, param_flag, progress
+from runlab.cli.common import (
+    add_output_args,
+    command,
+    emit,
+    finite,
+    group,
+    integer,
+    param_flag,
+    progress,
+)
 from runlab.slip.params import ApexState, SlipParams
 from runlab.units import DEG2RAD
 
@@ -105,15 +114,12 @@ def _model_flags(ap: argparse.ArgumentParser) -> None:
 
 def add_commands(sub) -> None:
     """The ``slip`` command group."""
-    slip = sub.add_parser("slip", help="extended SLIP template with dead-beat control")
-    ssub = slip.add_subparsers(dest="slip_command", metavar="SUBCOMMAND", parser_class=Parser)
-    run = ssub.add_parser(
-        "run",
-        help="simulate N steps under dead-beat control toward a target schedule",
-        description="Simulate the extended SLIP under shifted-damping dead-beat control "
-        "(Secer & Cinar Eq. 5). Targets come from --height/--speed/--steps, from "
-        "--schedule FILE.toml, or from --schedule transient (the 50-step Fig. 5 schedule).",
-    )
+    ssub = group(sub, "slip", "extended SLIP template with dead-beat control")
+    run = command(ssub, "run", "simulate N steps under dead-beat control toward a target "
+                  "schedule", _cmd_run, "Simulate the extended SLIP under shifted-damping "
+                  "dead-beat control (Secer & Cinar Eq. 5). Targets come from "
+                  "--height/--speed/--steps, from --schedule FILE.toml, or from --schedule "
+                  "transient (the 50-step Fig. 5 schedule).")  # fmt: skip
     _model_flags(run)
     run.add_argument("--start-height", type=finite("--start-height"),
                      help="initial apex height [m] [default: 1.0 human, 0.9 robot]")  # fmt: skip
@@ -129,10 +135,9 @@ def add_commands(sub) -> None:
     run.add_argument("--strict", action="store_true",
                      help="stop at the first unreachable target instead of applying the "
                           "closest command")  # fmt: skip
-    run.set_defaults(func=_cmd_run)
 
-    gait = ssub.add_parser("gait",
-                           help="periodic gaits and their stability for the conservative SLIP")
+    gait = command(ssub, "gait", "periodic gaits and their stability for the conservative SLIP",
+                   _cmd_gait)  # fmt: skip
     _model_flags(gait)
     gait.add_argument("--height", type=finite("--height"), default=1.0,
                       help="apex height fixing the energy [m] [default: 1.0]")  # fmt: skip
@@ -142,4 +147,3 @@ def add_commands(sub) -> None:
                       default=[67.0, 68.0, 69.0],
                       help="touchdown angles from the ground [deg] [default: 67 68 69]")
     gait.add_argument("--json", action="store_true", help="print JSON")
-    gait.set_defaults(func=_cmd_gait)

@@ -29,12 +29,10 @@ def run(out_dir: str | Path, say: Callable[[str], None] = print, bar: Bar = _no_
     from runlab.experiments.secer_cinar import biped_run
 
     out = Path(out_dir)
-    demo = study("slip-demo")
-    cfg = demo.config()
-    with bar(5 * cfg.steps_per_phase, "SLIP demo") as update:
-        result = demo.run(progress=update)
+    steps = 5 * study("slip-demo").config().steps_per_phase
+    with bar(steps, "SLIP demo") as update:
+        result, paths = _study("slip-demo", out, progress=update)
     s = result.summary
-    paths = write_outputs(demo.load().plot(result), s, out, demo.stem)
     say(f"SLIP demo (Fig. 5 schedule on the robot-scale SLIP): {s['steps_completed']} steps, "
         f"max apex error {s['max_abs_height_error_m']:.2e} m / "
         f"{s['max_abs_speed_error_m_per_s']:.2e} m/s")  # fmt: skip
@@ -52,9 +50,7 @@ def run(out_dir: str | Path, say: Callable[[str], None] = print, bar: Bar = _no_
         f"{b['real_time_factor']:.2f}")  # fmt: skip
     _list(bpaths, say)
 
-    onoff = study("trunk-on-off")
-    cmp = onoff.run()
-    cpaths = write_outputs(onoff.load().plot(cmp), cmp.summary, out, onoff.stem)
+    cmp, cpaths = _study("trunk-on-off", out)
     off = cmp.summary["trunk_control_off"]
     say(f"Biped at 2 m/s, trunk control on vs off: without it |pitch| > 30 deg after "
         f"{off['steps_before_pitch_30deg']} strides (COM tracking RMS "
@@ -63,11 +59,16 @@ def run(out_dir: str | Path, say: Callable[[str], None] = print, bar: Bar = _no_
 
     say("BID 3D point-mass running (Englsberger et al.): joystick and push-y scenarios")
     for name in ("joystick", "push-y"):
-        st = study(name)
-        res = st.run()
-        p = write_outputs(st.load().plot(res), res.summary, out, st.stem)
+        _, p = _study(name, out)
         say(f"  BID {name}: {p['figure']}, {p['summary']}")
     return result.run.failure is None
+
+
+def _study(name: str, out: Path, **kwargs):
+    """Run a registered study at its full setting and write its figure and summary."""
+    st = study(name)
+    res = st.run(**kwargs)
+    return res, write_outputs(st.load().plot(res), res.summary, out, st.stem)
 
 
 def _list(paths: dict, say: Callable[[str], None]) -> None:

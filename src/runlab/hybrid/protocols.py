@@ -1,7 +1,8 @@
 """The interfaces that connect runlab's layers (typed protocols, nothing to inherit).
 
 - A :class:`StridePlan` is one planned stride of a template: the COM path in world
-  coordinates, its event times and the foot position. :class:`runlab.slip.SlipStep` is one.
+  coordinates, its event times and the foot position
+  (:class:`runlab.biped.planners.SlipStride` wraps a :class:`runlab.slip.SlipStep`).
 - A :class:`StepPlanner` makes the next plan from the measured state at a stride boundary
   (dead-beat SLIP with momentum-based foot placement, TSLIP-VPPC, ...).
 - A :class:`Controller` decides actuator commands from the measured state and the contact
@@ -13,6 +14,7 @@ The same controller then runs on runlab's plant, on another engine or from a use
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -20,8 +22,10 @@ import numpy as np
 
 @runtime_checkable
 class StridePlan(Protocol):
-    """One planned stride, apex to apex, with times from the starting apex [s]."""
+    """One planned stride, apex to apex: ``t0`` is the world time of its starting apex [s],
+    the event times are measured from it [s], ``foot_x`` is the foot target [m]."""
 
+    t0: float
     t_touchdown: float
     t_liftoff: float
     t_apex: float
@@ -45,12 +49,14 @@ class StepPlanner(Protocol):
 class Controller(Protocol):
     """A feedback controller stepped by a simulator (or a robot's loop).
 
-    ``start`` is called once at the initial state, ``control`` at every tick with the
-    contact ``mode`` (-1 flight, else the stance leg), and ``notify`` at contact events
-    (``"touchdown"``, ``"liftoff"``, ``"apex"``).
+    ``start`` is called once at the initial state, with a ``record(kind, value)`` callable
+    through which the controller reports its decisions (the simulator stores them);
+    ``control`` at every tick with the contact ``mode`` (-1 flight, else the stance leg);
+    ``notify`` at contact events (``"touchdown"``, ``"liftoff"``, ``"apex"``).
     """
 
-    def start(self, t: float, q: np.ndarray, v: np.ndarray) -> None: ...
+    def start(self, t: float, q: np.ndarray, v: np.ndarray,
+              record: Callable[[str, Any], None] | None = None) -> None: ...  # fmt: skip
 
     def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray: ...
 

@@ -69,10 +69,15 @@ def _force(s, k, l0, d, rdot_td):
 
 
 @jit
-def rhs(s, out, m, k, l0, g, d, rdot_td):
-    """Stance vector field ``out = ds/dt`` (foot at the origin)."""
-    ax, ay = stance_accel(s[0], s[1], s[2], s[3], m, k, l0, g, d, rdot_td)
-    out[0], out[1], out[2], out[3] = s[2], s[3], ax, ay
+def rhs(s, m, k, l0, g, d, rdot_td):
+    """Stance vector field ``ds/dt`` at ``s`` (foot at the origin), as a 4-tuple.
+
+    A tuple rather than an output row: the callers store it into their stage array, so no
+    array stays alive across the call (numba would reference-count it on every evaluation).
+    """
+    x, y, vx, vy = s[0], s[1], s[2], s[3]
+    ax, ay = stance_accel(x, y, vx, vy, m, k, l0, g, d, rdot_td)
+    return vx, vy, ax, ay
 
 
 @jit
@@ -80,26 +85,26 @@ def _dp_step(s, h, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol):
     """One Dormand-Prince step from ``s`` (with ``K[0] = f(s)``); returns the error norm."""
     for i in range(4):
         tmp[i] = s[i] + h * A21 * K[0, i]
-    rhs(tmp, K[1], m, k, l0, g, d, rdot_td)
+    K[1, 0], K[1, 1], K[1, 2], K[1, 3] = rhs(tmp, m, k, l0, g, d, rdot_td)
     for i in range(4):
         tmp[i] = s[i] + h * (A31 * K[0, i] + A32 * K[1, i])
-    rhs(tmp, K[2], m, k, l0, g, d, rdot_td)
+    K[2, 0], K[2, 1], K[2, 2], K[2, 3] = rhs(tmp, m, k, l0, g, d, rdot_td)
     for i in range(4):
         tmp[i] = s[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
-    rhs(tmp, K[3], m, k, l0, g, d, rdot_td)
+    K[3, 0], K[3, 1], K[3, 2], K[3, 3] = rhs(tmp, m, k, l0, g, d, rdot_td)
     for i in range(4):
         tmp[i] = s[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
-    rhs(tmp, K[4], m, k, l0, g, d, rdot_td)
+    K[4, 0], K[4, 1], K[4, 2], K[4, 3] = rhs(tmp, m, k, l0, g, d, rdot_td)
     for i in range(4):
         tmp[i] = s[i] + h * (
             A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i]
         )
-    rhs(tmp, K[5], m, k, l0, g, d, rdot_td)
+    K[5, 0], K[5, 1], K[5, 2], K[5, 3] = rhs(tmp, m, k, l0, g, d, rdot_td)
     for i in range(4):
         ynew[i] = s[i] + h * (
             B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i]
         )
-    rhs(ynew, K[6], m, k, l0, g, d, rdot_td)
+    K[6, 0], K[6, 1], K[6, 2], K[6, 3] = rhs(ynew, m, k, l0, g, d, rdot_td)
     err = 0.0
     for i in range(4):
         e = h * (
@@ -154,7 +159,7 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
     K = np.empty((7, 4))
     tmp = np.empty(4)
     ynew = np.empty(4)
-    rhs(s, K[0], m, k, l0, g, d, rdot_td)
+    K[0, 0], K[0, 1], K[0, 2], K[0, 3] = rhs(s, m, k, l0, g, d, rdot_td)
     t = 0.0
     n = 0
     nsteps = 0

@@ -56,20 +56,17 @@ def plot_run(run: SlipRun, title: str = "") -> plt.Figure:
     n = len(run.apexes)
     k_ap = np.arange(n)
     k_tg = np.arange(1, len(run.targets) + 1)
-    ax_h.plot(k_tg, [t.height for t in run.targets], "s", mfc="none", color="0.4",
-              label="target")  # fmt: skip
-    ax_h.plot(k_ap, [a.height for a in run.apexes], ".-", color="tab:blue", label="SLIP")
-    ax_h.set_xlabel("apex k")
-    ax_h.set_ylabel("apex height [m]")
-    ax_h.legend(fontsize=8)
-    ax_v.plot(k_tg, [t.speed for t in run.targets], "s", mfc="none", color="0.4",
-              label="target")  # fmt: skip
-    ax_v.plot(k_ap, [a.speed for a in run.apexes], ".-", color="tab:blue", label="SLIP")
-    ax_v.set_xlabel("apex k")
-    ax_v.set_ylabel("apex speed [m/s]")
-    ax_v.legend(fontsize=8)
+    for ax, attr, label in ((ax_h, "height", "apex height [m]"),
+                            (ax_v, "speed", "apex speed [m/s]")):  # fmt: skip
+        ax.plot(k_tg, [getattr(t, attr) for t in run.targets], "s", mfc="none", color="0.4",
+                label="target")  # fmt: skip
+        ax.plot(k_ap, [getattr(a, attr) for a in run.apexes], ".-", color="tab:blue",
+                label="SLIP")  # fmt: skip
+        ax.set_xlabel("apex k")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
     if run.failure:
-        fig.suptitle(f"{title}  (stopped: {run.failure})")
+        fig.suptitle(f"{title}  (stopped: {run.failure.reason})")
     elif title:
         fig.suptitle(title)
     return fig

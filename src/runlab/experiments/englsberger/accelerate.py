@@ -2,21 +2,18 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
-from runlab.bid import BIDParams, simulate
 from runlab.bid.steering import Piecewise
-from runlab.experiments.englsberger.common import ScenarioResult, base_summary
+from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
 
 
 @dataclass(frozen=True)
-class Config:
+class Config(BIDConfig):
     """Joystick ``xdot`` of ``forward`` [m/s] for ``t_phase`` s, then ``-forward``, then 0."""
 
-    params: BIDParams = field(default_factory=BIDParams)
     forward: float = 2.0
     t_phase: float = 2.0
-    dt: float = 1e-3
 
 
 FULL = Config()
@@ -28,7 +25,7 @@ def run(config: Config = FULL) -> ScenarioResult:
     c = config
     joy = Piecewise((0.0, c.t_phase, 2 * c.t_phase),
                     ((c.forward, 0.0, 0.0), (-c.forward, 0.0, 0.0), (0.0, 0.0, 0.0)))  # fmt: skip
-    r = simulate(c.params, duration=3 * c.t_phase, dt=c.dt, joystick=joy)
+    r = c.simulate(3 * c.t_phase, joystick=joy)
     s = base_summary(r, "accelerate")
     s["peak_leg_force_N"] = float(abs(r.force_leg).max()) if r.t.size else 0.0
     s["final_speed_m_per_s"] = float(r.vel[-1, 0]) if r.t.size else None

@@ -6,22 +6,21 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runlab.bid import BIDParams, simulate
+from runlab.bid import BIDParams
 from runlab.bid.horizontal import cmp_limit
 from runlab.bid.simulate import BIDRun
 from runlab.bid.steering import constant
-from runlab.experiments.englsberger.common import base_summary
+from runlab.experiments.englsberger.common import BIDConfig, base_summary
 
 
 @dataclass(frozen=True)
-class Config:
+class Config(BIDConfig):
     """Start at rest at the apex; joystick ``speed`` from t = 0; projection off."""
 
     speed: float = 2.0
     duration: float = 5.0
     samples: int = 151
     params: BIDParams = field(default_factory=lambda: BIDParams(projection=False, T_s=0.15))
-    dt: float = 1e-3
 
 
 FULL = Config()
@@ -47,7 +46,7 @@ def run(config: Config = FULL) -> Result:
     """
     c = config
     p = c.params
-    r = simulate(p, duration=c.duration, dt=c.dt, joystick=constant(c.speed))
+    r = c.simulate(c.duration, joystick=constant(c.speed))
     st = r.stances
     t_s = np.linspace(0.0, p.T_s, c.samples)
     dev = np.zeros((st["t_td"].size, c.samples, 2))

@@ -2,20 +2,29 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from runlab.bid import BIDParams
 from runlab.bid.simulate import BIDRun
+from runlab.experiments.result import Result as ScenarioResult
+
+__all__ = ["BIDConfig", "ScenarioResult", "base_summary", "stride_periodicity", "sway_targets"]
 
 
-@dataclass
-class ScenarioResult:
-    """A single-run BID scenario: its configuration, the run and the JSON-ready summary."""
+@dataclass(frozen=True)
+class BIDConfig:
+    """What every BID study sets: the design parameters and the control period [s]."""
 
-    config: object
-    run: BIDRun
-    summary: dict
+    params: BIDParams = field(default_factory=BIDParams)
+    dt: float = 1e-3
+
+    def simulate(self, duration: float, **kwargs) -> BIDRun:
+        """:func:`runlab.bid.simulate` with this study's parameters and period."""
+        from runlab.bid import simulate
+
+        return simulate(self.params, duration=duration, dt=self.dt, **kwargs)
 
 
 def base_summary(run: BIDRun, scenario: str) -> dict:

@@ -7,8 +7,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runlab.bid import BIDParams, simulate
-from runlab.experiments.englsberger.common import ScenarioResult, base_summary, sway_targets
+from runlab.experiments.englsberger.common import (
+    BIDConfig,
+    ScenarioResult,
+    base_summary,
+    sway_targets,
+)
 
 
 @dataclass(frozen=True)
@@ -29,11 +33,9 @@ class Waves:
 
 
 @dataclass(frozen=True)
-class Config:
-    params: BIDParams = field(default_factory=BIDParams)
+class Config(BIDConfig):
     joystick: Waves = field(default_factory=Waves)
     duration: float = 15.0
-    dt: float = 1e-3
 
 
 FULL = Config()
@@ -49,7 +51,7 @@ def run(config: Config = FULL) -> ScenarioResult:
     (it includes the intended 6 cm sway).
     """
     c = config
-    r = simulate(c.params, duration=c.duration, dt=c.dt, joystick=c.joystick)
+    r = c.simulate(c.duration, joystick=c.joystick)
     s = base_summary(r, "joystick")
     err = r.stances["td_state"][1:, :2] - sway_targets(r)[1:]
     s["tracking_rms_m"] = float(np.sqrt(np.mean(np.sum(err**2, axis=1)))) if err.size else None

@@ -2,24 +2,21 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from runlab.bid import BIDParams, simulate
 from runlab.bid.plant import WindowForce
-from runlab.experiments.englsberger.common import ScenarioResult, base_summary
+from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
 
 
 @dataclass(frozen=True)
-class Config:
+class Config(BIDConfig):
     """Force ``force`` [N] along +y from ``t_on`` [s] to the end of ``duration`` [s]."""
 
     force: float = 10_000.0
     t_on: float = 0.0
     duration: float = 10.0
-    params: BIDParams = field(default_factory=BIDParams)
-    dt: float = 1e-3
 
 
 FULL = Config()
@@ -28,8 +25,7 @@ FAST = Config(duration=2.0)
 
 def run(config: Config = FULL) -> ScenarioResult:
     c = config
-    r = simulate(c.params, duration=c.duration, dt=c.dt,
-                 external_force=WindowForce((0.0, c.force, 0.0), c.t_on))  # fmt: skip
+    r = c.simulate(c.duration, external_force=WindowForce((0.0, c.force, 0.0), c.t_on))
     s = base_summary(r, "lateral-10kN")
     ml = r.stances["max_leg_length"]
     s["max_leg_length_m"] = float(ml.max()) if ml.size else None

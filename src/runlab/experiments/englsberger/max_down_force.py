@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
-from runlab.bid import BIDParams, simulate
 from runlab.bid.plant import WindowForce
+from runlab.experiments.englsberger.common import BIDConfig
 
 
 @dataclass(frozen=True)
-class Config:
+class Config(BIDConfig):
     """Hop in place; the force acts from ``t_on`` [s] for ``hold`` [s]. Bisection on [lo, hi] N.
 
     Running "continues" when the run does not fail (the CoM stays above the floor and a
@@ -22,8 +22,6 @@ class Config:
     tol: float = 1.0
     t_on: float = 0.5
     hold: float = 10.0
-    params: BIDParams = field(default_factory=BIDParams)
-    dt: float = 1e-3
 
 
 FULL = Config()
@@ -38,8 +36,8 @@ class Result:
 
 
 def survives(c: Config, force: float):
-    r = simulate(c.params, duration=c.t_on + c.hold, dt=c.dt,
-                 external_force=WindowForce((0.0, 0.0, -force), c.t_on))  # fmt: skip
+    push = WindowForce((0.0, 0.0, -force), c.t_on)
+    r = c.simulate(c.t_on + c.hold, external_force=push)
     ap = r.apexes["pos"]
     reason = r.failure.reason if r.failure else None
     return (not r.fell), reason, (float(ap[-1, 2]) if ap.size else None), r

@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from runlab.bid import BIDParams, simulate
 from runlab.bid.plant import WindowForce
 from runlab.bid.steering import constant
-from runlab.experiments.englsberger.common import ScenarioResult, base_summary, stride_periodicity
+from runlab.experiments.englsberger.common import (
+    BIDConfig,
+    ScenarioResult,
+    base_summary,
+    stride_periodicity,
+)
 
 AXES = {"x": 0, "y": 1, "z": 2}
 WINDOWS = ("before", "during", "after")
 
 
 @dataclass(frozen=True)
-class Config:
+class Config(BIDConfig):
     """``window`` s unperturbed, ``window`` s of ``force`` [N] along ``axis``, ``window`` s off.
 
     The robot runs forward at ``speed`` [m/s] (the paper does not give the speed of Fig. 9).
@@ -27,8 +31,6 @@ class Config:
     force: float = -50.0
     window: float = 4.0
     speed: float = 1.0
-    params: BIDParams = field(default_factory=BIDParams)
-    dt: float = 1e-3
 
 
 def fast(axis: str) -> Config:
@@ -44,7 +46,7 @@ def run(config: Config = FULL) -> ScenarioResult:
     c = config
     f = [0.0, 0.0, 0.0]
     f[AXES[c.axis]] = c.force
-    r = simulate(c.params, duration=3 * c.window, dt=c.dt, joystick=constant(c.speed),
+    r = c.simulate(3 * c.window, joystick=constant(c.speed),
                  external_force=WindowForce(tuple(f), c.window, 2 * c.window))  # fmt: skip
     s = base_summary(r, f"push-{c.axis}")
     st = r.stances

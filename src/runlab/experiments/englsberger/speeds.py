@@ -6,12 +6,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runlab.bid import BIDParams, simulate
+from runlab.bid import BIDParams
 from runlab.bid.steering import constant
+from runlab.experiments.englsberger.common import BIDConfig
 
 
 @dataclass(frozen=True)
-class Config:
+class Config(BIDConfig):
     """Steady running at each speed, starting at that speed; the last full stance is kept.
 
     Sway is off (``dx_com_TD = 0``, as the paper's Fig. 11 sets ``F_y = 0``).
@@ -20,7 +21,6 @@ class Config:
     speeds: tuple[float, ...] = (0.0, 3.0, 6.0, 9.0, 12.0, 15.0)
     duration: float = 3.0
     params: BIDParams = field(default_factory=lambda: BIDParams(dx_com_TD=0.0))
-    dt: float = 1e-3
 
 
 FULL = Config()
@@ -40,7 +40,7 @@ def run(config: Config = FULL) -> Result:
     curves, runs, fell, reasons, steps, wall, sim = [], [], False, None, 0, 0.0, 0.0
     rows = []
     for v in c.speeds:
-        r = simulate(c.params, duration=c.duration, dt=c.dt, joystick=constant(v),
+        r = c.simulate(c.duration, joystick=constant(v),
                      vel0=(v, 0.0, 0.0))  # fmt: skip
         runs.append(r)
         steps += r.control_steps

@@ -17,6 +17,7 @@ from runlab import biped
 from runlab.biped import BipedParams, BipedRun, ControllerParams, PlanarBiped, SimOptions
 from runlab.biped.model import TH
 from runlab.experiments.outputs import write_outputs
+from runlab.experiments.result import Result
 from runlab.parameters import choice_param, int_param, param, validate
 from runlab.slip.params import ApexState
 from runlab.slip.schedule import transient_fig5
@@ -59,14 +60,9 @@ FULL = BipedRunConfig()
 FAST = BipedRunConfig(steps=4)
 
 
-@dataclass
-class BipedRunResult:
-    """Result of :func:`run`: the config, the library run and its summary."""
-
-    config: BipedRunConfig
-    run: BipedRun
-    summary: dict
-
+class BipedRunResult(Result):
+    """Result of :func:`run`: the config, the library :class:`~runlab.biped.BipedRun` and
+    its summary."""
     @property
     def sim(self):
         """The simulation's time series (:class:`~runlab.biped.BipedResult`)."""

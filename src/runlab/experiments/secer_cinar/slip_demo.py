@@ -11,9 +11,10 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+from runlab.experiments.result import Result
 from runlab.parameters import int_param, validate
 from runlab.slip import ApexState, SlipParams
-from runlab.slip.closed_loop import SlipRun, run_deadbeat
+from runlab.slip.closed_loop import run_deadbeat
 from runlab.slip.schedule import transient_fig5
 
 
@@ -41,15 +42,6 @@ class DemoConfig:
 
 FULL = DemoConfig()
 FAST = DemoConfig(steps_per_phase=2)
-
-
-@dataclass
-class Result:
-    """The run and its summary (with the wall time)."""
-
-    config: DemoConfig
-    run: SlipRun
-    summary: dict
 
 
 def run(config: DemoConfig = FULL, progress: Callable[[int], None] | None = None) -> Result:

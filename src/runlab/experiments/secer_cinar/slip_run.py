@@ -7,7 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from runlab.errors import InvalidParameter
-from runlab.experiments.secer_cinar.slip_demo import Result
+from runlab.experiments.result import Result
 from runlab.parameters import bool_param, validate
 from runlab.slip import ApexState, SlipParams
 from runlab.slip.closed_loop import run_deadbeat

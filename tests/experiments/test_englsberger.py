@@ -5,12 +5,18 @@ from __future__ import annotations
 import json
 
 import pytest
-from runlab.cli_bid import add_bid_commands
-from runlab.experiments.bid_scenarios import SCENARIOS, run_scenario
 
-from runlab.cli import _Parser
-from runlab.experiments import bid_max_down_force
+from runlab.cli import bid as cli_bid
+from runlab.cli.common import Parser
+from runlab.experiments.englsberger import max_down_force
+from runlab.experiments.registry import BID_SCENARIOS, study
 from runlab.viz.style import save
+
+
+def run_scenario(name: str, fast: bool = False):
+    st = study(name)
+    return st.load(), st.run(fast=fast)
+
 
 KEYS = {"fell", "failure_reason", "sim_time_s", "wall_time_s", "control_steps"}
 OWN = {"lateral-10kN": "max_leg_length_m", "joystick": "tracking_rms_m",
@@ -18,7 +24,7 @@ OWN = {"lateral-10kN": "max_leg_length_m", "joystick": "tracking_rms_m",
        "push-z": "periodicity_error", "cmp-deviation": "cmp_range_steady_mm"}  # fmt: skip
 
 
-@pytest.mark.parametrize("name", sorted(SCENARIOS))
+@pytest.mark.parametrize("name", sorted(BID_SCENARIOS))
 def test_scenario_fast(name, tmp_path):
     mod, result = run_scenario(name, fast=True)
     s = result.summary
@@ -37,9 +43,9 @@ def test_cmp_deviation_and_pushes_are_sane():
 
 
 def _parser():
-    ap = _Parser(prog="runlab")
-    sub = ap.add_subparsers(dest="command", parser_class=_Parser)
-    add_bid_commands(sub)
+    ap = Parser(prog="runlab")
+    sub = ap.add_subparsers(dest="command", parser_class=Parser)
+    cli_bid.add_commands(sub)
     return ap
 
 
@@ -70,5 +76,5 @@ def test_max_down_force_fast(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_max_down_force_full():
-    r = bid_max_down_force.run()
+    r = max_down_force.run()
     assert 300 < r.summary["max_down_force_N"] < 3000
