@@ -182,3 +182,30 @@ def test_field_table_rows() -> None:
     assert set(slip) == {"mass", "stiffness", "rest_length", "gravity"}
     assert slip["mass"]["default"] == 80.0
     assert slip["mass"]["unit"] == "kg"
+
+
+def test_schema_kinds_int_bool_choice_tuple() -> None:
+    import dataclasses
+
+    from runlab.parameters import bool_param, choice_param, int_param, tuple_param
+
+    @dataclasses.dataclass(frozen=True)
+    class K:
+        n: int = int_param(3, lo=1, hi=9)
+        on: bool = bool_param(True)
+        mode: str = choice_param("a", ("a", "b"))
+        eig: tuple = tuple_param((0.1, 0.2), unit="-", length=2, lo=-1, hi=1, hi_open=True)
+
+        def __post_init__(self) -> None:
+            validate(self)
+
+    k = K(n=4.0, on=np.True_, eig=[0.5, -1.0])
+    assert (type(k.n), k.n, type(k.on), k.eig) == (int, 4, bool, (0.5, -1.0))
+    for bad in ({"n": 0}, {"n": 2.5}, {"n": "3"}, {"on": 1}, {"mode": "c"},
+                {"eig": (0.1, 1.0)}, {"eig": (0.1,)}, {"eig": "ab"}):  # fmt: skip
+        name = next(iter(bad))
+        with pytest.raises(InvalidParameter, match=f"K.{name}"):
+            K(**bad)
+    rows = {r["name"]: r for r in field_table(K)}
+    assert rows["eig"]["range"] == "a tuple of 2 finite numbers, each >= -1 and < 1 [-]"
+    assert rows["mode"]["range"] == "one of 'a', 'b'"

@@ -21,6 +21,8 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
+
 from runlab.errors import InvalidParameter
 
 
@@ -161,7 +163,7 @@ def check_value(name: str, value: Any, meta: dict[str, Any]) -> Any:
     if kind == "bool":
         if isinstance(value, bool):
             return value
-        if type(value).__name__ == "bool_":  # numpy.bool_
+        if isinstance(value, np.bool_):
             return bool(value)
         raise bad()
     if kind == "choice":

@@ -4,7 +4,7 @@ Flights are exact (:func:`runlab.slip.model.flight`); stance interpolates the in
 accepted steps with quintic Hermite polynomials (:func:`hermite5`) and re-evaluates the
 acceleration from Eq. (1) at the interpolated state. :func:`com_state_at` (one time, the
 biped controller's hot path) and :func:`com_states` (many times, ``SlipStep.com_state``)
-share :func:`_state_into`, so the two give the same numbers.
+share :func:`_state`, so the two give the same numbers.
 
 The step is passed as arrays: ``ev = [t_td, t_lo, x0]`` [s, s, m], ``apex = [height,
 speed]``, ``lo`` the liftoff state ``[x, y, vx, vy]``, ``st, S, A`` the stance nodes (times
@@ -60,44 +60,45 @@ def node_accels(S: np.ndarray, phys: np.ndarray) -> np.ndarray:
 
 
 @jit
-def _stance_into(tt, st, S, A, phys, pos, vel, acc):
-    """Stance part of :func:`_state_into`, at time ``tt`` [s] from touchdown."""
-    tt = min(max(tt, 0.0), st[-1])
+def _state(t, ev, apex, lo, st, S, A, phys):
+    """COM ``(x, y, vx, vy, ax, ay)`` at step time ``t`` [s] (m, m/s, m/s^2).
+
+    Returns floats rather than filling arrays: the biped controller calls this every tick.
+    """
+    g = phys[6]
+    if t < ev[0]:
+        # From the apex; its vertical speed as -0.0 keeps vy = -g t signed at t = 0.
+        x0, y0, vx0 = ev[2], apex[0], apex[1]
+        x, y, vx, vy = flight(x0, y0, vx0, -0.0, g, t)
+        return x, y, vx, vy, 0.0, -g
+    if t > ev[1]:
+        u, x0, y0, vx0, vy0 = t - ev[1], lo[0], lo[1], lo[2], lo[3]
+        x, y, vx, vy = flight(x0, y0, vx0, vy0, g, u)
+        return x, y, vx, vy, 0.0, -g
+    tt = min(max(t - ev[0], 0.0), st[-1])
     i = np.searchsorted(st, tt, side="right") - 1
     i = min(max(i, 0), st.size - 2)
     h = st[i + 1] - st[i]
     s = (tt - st[i]) / h
-    for c in range(2):
-        pos[c], vel[c] = hermite5(s, h, S[i, c], S[i, 2 + c], A[i, c], S[i + 1, c],
-                                  S[i + 1, 2 + c], A[i + 1, c])  # fmt: skip
-    rx, ry = pos[0] - phys[0], pos[1]
-    r, f = leg_length_force(rx, ry, vel[0], vel[1], phys[1], phys[2], phys[3], phys[4])
+    x0, y0, vx0, vy0, ax0, ay0 = S[i, 0], S[i, 1], S[i, 2], S[i, 3], A[i, 0], A[i, 1]
+    x1, y1, vx1, vy1, ax1, ay1 = (S[i + 1, 0], S[i + 1, 1], S[i + 1, 2], S[i + 1, 3],
+                                  A[i + 1, 0], A[i + 1, 1])  # fmt: skip
+    foot_x, k, l0, d, rdot_td, m = phys[0], phys[1], phys[2], phys[3], phys[4], phys[5]
+    x, vx = hermite5(s, h, x0, vx0, ax0, x1, vx1, ax1)
+    y, vy = hermite5(s, h, y0, vy0, ay0, y1, vy1, ay1)
+    rx, ry = x - foot_x, y
+    r, f = leg_length_force(rx, ry, vx, vy, k, l0, d, rdot_td)
     # x F / (m r) rather than stance_accel's (F / (m r)) x: the biped controller's reference
     # accelerations have always had this rounding, and its runs move by up to 1e-7 if not.
-    acc[0], acc[1] = rx * f / (phys[5] * r), ry * f / (phys[5] * r) - phys[6]
-
-
-@jit
-def _state_into(t, ev, apex, lo, st, S, A, phys, pos, vel, acc):
-    """Write the COM ``pos, vel, acc`` at step time ``t`` [s] into the given (2,) arrays."""
-    g = phys[6]
-    if t < ev[0]:
-        # From the apex; its vertical speed as -0.0 keeps vy = -g t signed at t = 0.
-        x, y, vx, vy = flight(ev[2], apex[0], apex[1], -0.0, g, t)
-    elif t > ev[1]:
-        x, y, vx, vy = flight(lo[0], lo[1], lo[2], lo[3], g, t - ev[1])
-    else:
-        _stance_into(t - ev[0], st, S, A, phys, pos, vel, acc)
-        return
-    pos[0], pos[1], vel[0], vel[1] = x, y, vx, vy
-    acc[0], acc[1] = 0.0, -g
+    return x, y, vx, vy, rx * f / (m * r), ry * f / (m * r) - g
 
 
 @jit
 def com_state_at(t, ev, apex, lo, st, S, A, phys):
     """``(pos, vel, acc)`` of the COM at step time ``t`` [s], each of shape (2,)."""
+    x, y, vx, vy, ax, ay = _state(t, ev, apex, lo, st, S, A, phys)
     pos, vel, acc = np.empty(2), np.empty(2), np.empty(2)
-    _state_into(t, ev, apex, lo, st, S, A, phys, pos, vel, acc)
+    pos[0], pos[1], vel[0], vel[1], acc[0], acc[1] = x, y, vx, vy, ax, ay
     return pos, vel, acc
 
 
@@ -107,5 +108,6 @@ def com_states(ts, ev, apex, lo, st, S, A, phys):
     n = ts.size
     pos, vel, acc = np.empty((n, 2)), np.empty((n, 2)), np.empty((n, 2))
     for j in range(n):
-        _state_into(ts[j], ev, apex, lo, st, S, A, phys, pos[j], vel[j], acc[j])
+        x, y, vx, vy, ax, ay = _state(ts[j], ev, apex, lo, st, S, A, phys)
+        pos[j, 0], pos[j, 1], vel[j, 0], vel[j, 1], acc[j, 0], acc[j, 1] = x, y, vx, vy, ax, ay
     return pos, vel, acc
