@@ -9,6 +9,7 @@ import pytest
 from runlab.errors import InvalidParameter
 from runlab.experiments.outputs import write_outputs
 from runlab.experiments.secer_cinar import fig4_sweep, slip_demo, trunk_on_off
+from runlab.experiments.secer_cinar.biped_run import BipedRunConfig
 
 
 def test_slip_demo_fast(tmp_path):
@@ -23,7 +24,7 @@ def test_slip_demo_fast(tmp_path):
 
 
 def test_biped_trunk_comparison_writes_figure_and_summary(tmp_path):
-    result = trunk_on_off.run(trunk_on_off.Config(steps=6))
+    result = trunk_on_off.run(trunk_on_off.Config(BipedRunConfig(steps=6)))
     summary = result.summary
     paths = write_outputs(trunk_on_off.plot(result), summary, tmp_path, "biped_trunk_on_off")
     assert json.loads((tmp_path / "biped_trunk_on_off.json").read_text()) == json.loads(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from runlab.cli.common import add_output_args, command, emit, group, integer, param_flag, progress
+from runlab.cli.common import add_output_args, command, emit, group, param_flag, progress
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -62,16 +62,19 @@ def add_commands(sub) -> None:
                   _cmd_run, "Simulate the ATRIAS-like planar biped (Secer & Cinar) tracking "
                   "dead-beat SLIP strides, with the momentum-based foot placement keeping the "
                   "trunk upright.")  # fmt: skip
-    param_flag(run, "--speed", BipedRunConfig, "speed", "target apex speed")
-    param_flag(run, "--apex-height", BipedRunConfig, "apex_height", "target apex COM height")
-    param_flag(run, "--steps", BipedRunConfig, "steps", "strides")
-    param_flag(run, "--link-mass", BipedParams, "link_mass", "mass of each of the 8 leg links")
+    for flag, cls, name, text in (
+        ("--speed", BipedRunConfig, "speed", "target apex speed"),
+        ("--apex-height", BipedRunConfig, "apex_height", "target apex COM height"),
+        ("--steps", BipedRunConfig, "steps", "strides"),
+        ("--link-mass", BipedParams, "link_mass", "mass of each of the 8 leg links"),
+        ("--schedule", BipedRunConfig, "schedule",
+         "constant target, or the 50-step transient of Fig. 5"),
+        ("--eigenvalues", ControllerParams, "eigenvalues",
+         "closed-loop eigenvalues of the trunk PID"),
+    ):  # fmt: skip
+        param_flag(run, flag, cls, name, text)
     run.add_argument("--no-trunk-control", action="store_true",
                      help="turn the momentum-based foot placement off")  # fmt: skip
-    param_flag(run, "--schedule", BipedRunConfig, "schedule",
-               "constant target, or the 50-step transient of Fig. 5")  # fmt: skip
-    param_flag(run, "--eigenvalues", ControllerParams, "eigenvalues",
-               "closed-loop eigenvalues of the trunk PID")  # fmt: skip
     add_output_args(run)
     run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
 
@@ -79,12 +82,14 @@ def add_commands(sub) -> None:
                  "(Fig. 4)", _cmd_sweep, "Run the biped at constant apex targets over a grid of "
                  "speeds and link masses and report the largest apex pitch after the first "
                  "strides (Fig. 4).")  # fmt: skip
-    param_flag(sw, "--speeds", SweepConfig, "speeds", "apex speed targets")
-    param_flag(sw, "--link-masses", SweepConfig, "link_masses", "link masses")
-    param_flag(sw, "--apex-height", SweepConfig, "apex_height", "apex height target")
-    param_flag(sw, "--steps", SweepConfig, "steps", "strides per cell")
-    param_flag(sw, "--settle", SweepConfig, "settle", "first stride counted in the deviation",
-               type=int)  # fmt: skip
+    for flag, name, text in (
+        ("--speeds", "speeds", "apex speed targets"),
+        ("--link-masses", "link_masses", "link masses"),
+        ("--apex-height", "apex_height", "apex height target"),
+        ("--steps", "steps", "strides per cell"),
+        ("--settle", "settle", "first stride counted in the deviation"),
+        ("--jobs", "jobs", "worker processes"),
+    ):  # fmt: skip
+        param_flag(sw, flag, SweepConfig, name, text)
     sw.add_argument("--no-trunk-control", action="store_true")
-    param_flag(sw, "--jobs", SweepConfig, "jobs", "worker processes", type=integer("--jobs"))
     add_output_args(sw)

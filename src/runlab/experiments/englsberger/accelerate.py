@@ -6,14 +6,15 @@ from dataclasses import dataclass
 
 from runlab.bid.steering import Piecewise
 from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
+from runlab.parameters import param
 
 
 @dataclass(frozen=True)
 class Config(BIDConfig):
     """Joystick ``xdot`` of ``forward`` [m/s] for ``t_phase`` s, then ``-forward``, then 0."""
 
-    forward: float = 2.0
-    t_phase: float = 2.0
+    forward: float = param(2.0, unit="m/s", source="Fig. 7")
+    t_phase: float = param(2.0, unit="s", lo=0.0, lo_open=True, source="Fig. 7")
 
 
 FULL = Config()

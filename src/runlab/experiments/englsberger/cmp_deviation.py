@@ -8,18 +8,18 @@ import numpy as np
 
 from runlab.bid import BIDParams
 from runlab.bid.horizontal import cmp_limit
-from runlab.bid.simulate import BIDRun
 from runlab.bid.steering import constant
-from runlab.experiments.englsberger.common import BIDConfig, base_summary
+from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
+from runlab.parameters import int_param, param
 
 
 @dataclass(frozen=True)
 class Config(BIDConfig):
     """Start at rest at the apex; joystick ``speed`` from t = 0; projection off."""
 
-    speed: float = 2.0
-    duration: float = 5.0
-    samples: int = 151
+    speed: float = param(2.0, unit="m/s", source="Fig. 12")
+    duration: float = param(5.0, unit="s", lo=0.0, lo_open=True)
+    samples: int = int_param(151, lo=2, doc="CMP samples per stance")
     params: BIDParams = field(default_factory=lambda: BIDParams(projection=False, T_s=0.15))
 
 
@@ -28,12 +28,11 @@ FAST = Config(duration=1.5)
 
 
 @dataclass
-class Result:
-    config: Config
-    run: BIDRun
+class Result(ScenarioResult):
+    """The run, its summary and the CMP deviation from the foot."""
+
     deviation: np.ndarray  # (S, samples, 2): CMP minus foot [m], per stance
-    t_s: np.ndarray
-    summary: dict
+    t_s: np.ndarray  # stance times of the samples [s]
 
 
 def run(config: Config = FULL) -> Result:
@@ -60,7 +59,7 @@ def run(config: Config = FULL) -> Result:
     s["cmp_range_initial_mm"] = float(rng[0].max()) if rng.size else None
     s["cmp_range_steady_mm"] = float(rng[-1].max()) if rng.size else None
     s["paper_mm"] = {"initial": 22.0, "steady": 6.0}
-    return Result(c, r, dev, t_s, s)
+    return Result(c, r, s, deviation=dev, t_s=t_s)
 
 
 def plot(result: Result):

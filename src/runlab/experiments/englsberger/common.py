@@ -9,6 +9,7 @@ import numpy as np
 from runlab.bid import BIDParams
 from runlab.bid.simulate import BIDRun
 from runlab.experiments.result import Result as ScenarioResult
+from runlab.parameters import param, validate
 
 __all__ = ["BIDConfig", "ScenarioResult", "base_summary", "stride_periodicity", "sway_targets"]
 
@@ -18,7 +19,10 @@ class BIDConfig:
     """What every BID study sets: the design parameters and the control period [s]."""
 
     params: BIDParams = field(default_factory=BIDParams)
-    dt: float = 1e-3
+    dt: float = param(1e-3, unit="s", lo=0.0, lo_open=True, hi=0.1, source="Sec. IV: 1 ms")
+
+    def __post_init__(self) -> None:
+        validate(self)
 
     def simulate(self, duration: float, **kwargs) -> BIDRun:
         """:func:`runlab.bid.simulate` with this study's parameters and period."""

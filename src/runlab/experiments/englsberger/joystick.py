@@ -13,6 +13,7 @@ from runlab.experiments.englsberger.common import (
     base_summary,
     sway_targets,
 )
+from runlab.parameters import param
 
 
 @dataclass(frozen=True)
@@ -35,7 +36,7 @@ class Waves:
 @dataclass(frozen=True)
 class Config(BIDConfig):
     joystick: Waves = field(default_factory=Waves)
-    duration: float = 15.0
+    duration: float = param(15.0, unit="s", lo=0.0, lo_open=True, source="Fig. 8")
 
 
 FULL = Config()

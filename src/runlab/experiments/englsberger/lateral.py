@@ -8,15 +8,16 @@ import numpy as np
 
 from runlab.bid.plant import WindowForce
 from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
+from runlab.parameters import param
 
 
 @dataclass(frozen=True)
 class Config(BIDConfig):
     """Force ``force`` [N] along +y from ``t_on`` [s] to the end of ``duration`` [s]."""
 
-    force: float = 10_000.0
-    t_on: float = 0.0
-    duration: float = 10.0
+    force: float = param(10_000.0, unit="N", source="Sec. IV: 200 times the weight")
+    t_on: float = param(0.0, unit="s", lo=0.0)
+    duration: float = param(10.0, unit="s", lo=0.0, lo_open=True)
 
 
 FULL = Config()

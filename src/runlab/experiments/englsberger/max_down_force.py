@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from runlab.bid.plant import WindowForce
 from runlab.experiments.englsberger.common import BIDConfig
+from runlab.parameters import param
 
 
 @dataclass(frozen=True)
@@ -17,11 +18,11 @@ class Config(BIDConfig):
     touchdown height above the floor exists) for the whole ``hold``.
     """
 
-    lo: float = 0.0
-    hi: float = 3000.0
-    tol: float = 1.0
-    t_on: float = 0.5
-    hold: float = 10.0
+    lo: float = param(0.0, unit="N", lo=0.0, doc="bracket start")
+    hi: float = param(3000.0, unit="N", lo=0.0, doc="bracket end")
+    tol: float = param(1.0, unit="N", lo=0.0, lo_open=True)
+    t_on: float = param(0.5, unit="s", lo=0.0)
+    hold: float = param(10.0, unit="s", lo=0.0, lo_open=True, source="Sec. IV: 10 s")
 
 
 FULL = Config()

@@ -14,6 +14,7 @@ from runlab.experiments.englsberger.common import (
     base_summary,
     stride_periodicity,
 )
+from runlab.parameters import choice_param, param
 
 AXES = {"x": 0, "y": 1, "z": 2}
 WINDOWS = ("before", "during", "after")
@@ -27,10 +28,10 @@ class Config(BIDConfig):
     Periodicity is measured over the touchdowns in the second half of each window.
     """
 
-    axis: str = "y"
-    force: float = -50.0
-    window: float = 4.0
-    speed: float = 1.0
+    axis: str = choice_param("y", ("x", "y", "z"))
+    force: float = param(-50.0, unit="N", source="Fig. 9")
+    window: float = param(4.0, unit="s", lo=0.0, lo_open=True, source="Fig. 9")
+    speed: float = param(1.0, unit="m/s", doc="not given in the paper")
 
 
 def fast(axis: str) -> Config:

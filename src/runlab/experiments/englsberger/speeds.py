@@ -9,6 +9,7 @@ import numpy as np
 from runlab.bid import BIDParams
 from runlab.bid.steering import constant
 from runlab.experiments.englsberger.common import BIDConfig
+from runlab.parameters import param, tuple_param
 
 
 @dataclass(frozen=True)
@@ -18,8 +19,9 @@ class Config(BIDConfig):
     Sway is off (``dx_com_TD = 0``, as the paper's Fig. 11 sets ``F_y = 0``).
     """
 
-    speeds: tuple[float, ...] = (0.0, 3.0, 6.0, 9.0, 12.0, 15.0)
-    duration: float = 3.0
+    speeds: tuple[float, ...] = tuple_param((0.0, 3.0, 6.0, 9.0, 12.0, 15.0), unit="m/s",
+                                            source="Figs. 10-11")  # fmt: skip
+    duration: float = param(3.0, unit="s", lo=0.0, lo_open=True)
     params: BIDParams = field(default_factory=lambda: BIDParams(dx_com_TD=0.0))
 
 

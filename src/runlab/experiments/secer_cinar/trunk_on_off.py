@@ -8,10 +8,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
-from runlab.biped import BipedParams, ControllerParams
+from runlab.experiments.result import Result as StudyResult
 from runlab.experiments.secer_cinar.biped_run import BipedRunConfig, BipedRunResult
 from runlab.experiments.secer_cinar.biped_run import run as run_biped
-from runlab.parameters import int_param, param, validate
 
 _KEYS = ("steps_completed", "fell", "failure_reason", "apex_pitch_deg", "com_tracking_rms_m",
          "apex_height_error_max_m", "apex_speed_error_max_m_per_s",
@@ -20,53 +19,47 @@ _KEYS = ("steps_completed", "fell", "failure_reason", "apex_pitch_deg", "com_tra
 
 @dataclass(frozen=True)
 class Config:
-    """One constant-speed run, twice.
+    """One constant-speed run (``base``, with trunk control), run again without it.
 
     Attributes
     ----------
-    speed, apex_height : float
-        Apex target [m/s], [m].
-    steps : int
-        Strides per run.
-    robot : BipedParams
+    base : BipedRunConfig
+        The run with trunk control (speed, apex height, strides, robot, gains).
     """
 
-    speed: float = param(2.0, unit="m/s")
-    apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True)
-    steps: int = int_param(40, lo=1)
-    robot: BipedParams = field(default_factory=BipedParams)
-
-    def __post_init__(self) -> None:
-        validate(self)
+    base: BipedRunConfig = field(default_factory=lambda: BipedRunConfig(steps=40))
 
 
 FULL = Config()
-FAST = Config(steps=3)
+FAST = Config(BipedRunConfig(steps=3))
 
 
-@dataclass
-class Result:
-    """Both runs and the comparison summary."""
+class Result(StudyResult):
+    """Both runs (``run = (on, off)``) and the comparison summary."""
 
-    config: Config
-    on: BipedRunResult
-    off: BipedRunResult
-    summary: dict
+    @property
+    def on(self) -> BipedRunResult:
+        """The run with trunk control."""
+        return self.run[0]
+
+    @property
+    def off(self) -> BipedRunResult:
+        """The run without it."""
+        return self.run[1]
 
 
 def run(config: Config = FULL) -> Result:
     """The run with trunk control, the run without, and the summary of both."""
-    c = config
-    base = BipedRunConfig(speed=c.speed, apex_height=c.apex_height, steps=c.steps, robot=c.robot)
-    on = run_biped(base)
-    off = run_biped(replace(base, controller=ControllerParams(trunk_control=False)))
+    c = config.base
+    on = run_biped(c)
+    off = run_biped(replace(c, controller=replace(c.controller, trunk_control=False)))
     summary = {
         "speed_m_per_s": c.speed, "apex_height_m": c.apex_height, "steps": c.steps,
         "link_mass_kg": c.robot.link_mass,
         "trunk_control_on": {k: on.summary[k] for k in _KEYS},
         "trunk_control_off": {k: off.summary[k] for k in _KEYS},
     }  # fmt: skip
-    return Result(c, on, off, summary)
+    return Result(config, (on, off), summary)
 
 
 def plot(result: Result):
