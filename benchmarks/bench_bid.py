@@ -14,7 +14,7 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np
 
-from runlab.bid import BIDParams, simulate
+from runlab.bid import BIDController, BIDParams, simulate
 from runlab.bid.planner import PV_SIZE, plan_preview, preview_kernel
 from runlab.bid.steering import constant
 
@@ -46,6 +46,19 @@ def replan_python_s(p: BIDParams, reps: int = 2000) -> float:
     return statistics.median(ts)
 
 
+def controller_python_s(p: BIDParams, reps: int = 2000) -> float:
+    """Median time of one flight tick of BIDController.control() (a user's Python loop)."""
+    ctrl = BIDController(p, constant(2.0))
+    state = np.array([0.01, 0.02, 1.08, 2.0, 0.1, -0.6])
+    ctrl.start(0.0, state)
+    ts = []
+    for k in range(reps):
+        t0 = time.perf_counter()
+        ctrl.control(k * 1e-3, state)
+        ts.append(time.perf_counter() - t0)
+    return statistics.median(ts)
+
+
 def closed_loop_steps_per_s(p: BIDParams, duration: float = 60.0, reps: int = 5):
     """Median closed-loop control ticks per second at 1 ms (loop only, and whole simulate())."""
     simulate(p, duration=0.5, joystick=constant(2.0))
@@ -62,9 +75,11 @@ def main() -> None:
     p = BIDParams()
     k = replan_kernel_s(p)
     py = replan_python_s(p)
+    ctl = controller_python_s(p)
     loop, total = closed_loop_steps_per_s(p)
     print(f"re-plan (2 stances, x and y), compiled kernel: median {k * 1e6:8.2f} us")
     print(f"re-plan through plan_preview() (Python API):   median {py * 1e6:8.2f} us")
+    print(f"flight tick of BIDController.control():       median {ctl * 1e6:8.2f} us")
     print(f"closed loop at 1 ms, compiled loop:  {loop:12,.0f} steps/s "
           f"({loop / 1000:,.0f}x the paper's ~1000)")  # fmt: skip
     print(f"closed loop at 1 ms, whole simulate(): {total:10,.0f} steps/s "

@@ -12,3 +12,8 @@ from numba import njit
 
 #: Decorator for the compiled kernels.
 jit = njit(cache=True, nogil=True)
+
+#: The same, inlined into its callers at the numba IR level: for tiny helpers called in hot
+#: loops (a polynomial evaluation), where a real call costs reference counting on its array
+#: arguments. Inlining changes no operation, so no number moves.
+jit_inline = njit(cache=True, nogil=True, inline="always")

@@ -1,4 +1,4 @@
-"""Shared helpers of the BID tests: an independent polynomial toolkit (numpy only)."""
+"""Independent references of the BID tests: a polynomial toolkit (numpy only)."""
 
 from __future__ import annotations
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from conftest import rows
 from runlab.bid import BIDParams, plan_horizontal, plan_vertical
 from runlab.bid.horizontal import cmp_at, cmp_limit, horizontal_boundary_matrix
+
+from .reference import rows
 
 CASES = [  # chi_td, chidot_td, chi_td2_des, T_f, (z_td, zdot_td)
     (0.0, 2.0, 0.8, 0.35, (1.0, -1.4)),

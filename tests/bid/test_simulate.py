@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 from runlab.bid import BIDParams, simulate
 from runlab.bid.plant import WindowForce
 from runlab.bid.steering import constant
+from runlab.hybrid.failure import Failure
 
 finite = dict(allow_nan=False, allow_infinity=False)
 
@@ -102,8 +103,30 @@ def test_failure_stops_with_reason_time_and_state_no_nan():
     assert np.all(np.isfinite(run.failure.state))
     for a in (run.pos, run.vel, run.force_leg, run.force_cmd, run.cmp, run.feet):
         assert np.all(np.isfinite(a))
+    assert isinstance(run.failure, Failure) and "floor" in run.failure.message
     s = run.summary()
     assert s["fell"] and s["failure_reason"] == run.failure.reason
+    assert s["failure_time_s"] == run.failure.time == run.sim_time_s
+    assert s["failure_state"] == [float(v) for v in run.failure.state]
+
+
+def test_summary_keys_and_no_failure():
+    run = simulate(BIDParams(), duration=0.5)
+    assert run.failure is None and not run.fell
+    s = run.summary()
+    assert set(s) == {"fell", "failure_reason", "failure_time_s", "failure_state", "sim_time_s",
+                      "wall_time_s", "control_steps", "stances"}  # fmt: skip
+    assert (s["fell"], s["failure_reason"], s["failure_time_s"], s["failure_state"]) == (
+        False, None, None, None)  # fmt: skip
+    assert s["control_steps"] == 500 and s["sim_time_s"] == pytest.approx(0.5)
+
+
+def test_a_failed_first_re_plan_records_nothing():
+    """Too low for any touchdown above the floor (Eq. 7): the controller fails at tick 0."""
+    run = simulate(BIDParams(), duration=1.0, pos0=(0.0, 0.0, 0.04))
+    assert run.fell and run.failure.reason == "touchdown_below_floor"
+    assert run.failure.time == 0.0 and run.t.size == 0
+    np.testing.assert_array_equal(run.failure.state, [0.0, 0.0, 0.04, 0.0, 0.0, 0.0])
 
 
 def test_hops_in_place_periodically():

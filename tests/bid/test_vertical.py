@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from conftest import rows
 from runlab.bid import BIDParams, plan_vertical
 from runlab.bid.flight import predict_touchdown, time_to_touchdown, touchdown_height
 from runlab.bid.vertical import vertical_boundary_matrix
+
+from .reference import rows
 
 CASES = [(1.0, -1.4, 0.0), (0.95, -2.5, 0.0), (1.0, -0.3, 0.2), (0.7, -4.0, -0.1)]
 

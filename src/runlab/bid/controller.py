@@ -14,25 +14,27 @@ state feedback of Sec. III-F) and moves the swing feet toward the foot targets
 ``F_leg,des(t_s) = m (acc_plan(t_s) + [0, 0, g])``, a function of ``t_s`` only.
 
 The controller never integrates the plant. A simulator (``runlab.bid.simulate``, or the
-user's own) integrates the CoM, locates the guard crossing and calls :meth:`~BIDController.
-touchdown`, samples :meth:`~BIDController.leg_force` inside its stance integration and
-reports the stance time it integrated with :meth:`~BIDController.advance`; a point-foot
-plant then applies Eq. (29) to the commanded force.
+user's own) integrates the CoM, locates the guard crossing and calls
+:meth:`BIDController.touchdown`, samples :meth:`BIDController.leg_force` inside its stance
+integration and reports the stance time it integrated with :meth:`BIDController.advance`;
+a point-foot plant then applies Eq. (29) to the commanded force.
 
-The compiled kernels (``controller_*``, :func:`guard_height`, :func:`stance_force`) work on
-two flat arrays, so that compiled loops call them too: the controller state ``cs`` (layout
-``CS_*``) and the parameters ``cp`` (layout ``CP_*``, :func:`controller_params`).
-:class:`BIDController` wraps them for a Python loop.
+The compiled kernels (``controller_*``, :func:`guard_height`, :func:`stance_force`,
+:func:`stance_plan` with :func:`desired_leg_force`) work on two flat arrays, so that compiled
+loops call them too: the controller state ``cs`` (layout ``CS_*``) and the parameters ``cp``
+(layout ``CP_*``, :func:`controller_params`). :class:`BIDController` wraps them for a Python
+loop; ``tests/bid/test_controller.py`` drives it from a plain-Python simulator and
+reproduces :func:`runlab.bid.simulate` exactly.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from runlab._jit import jit
+from runlab._jit import jit, jit_inline
 from runlab.bid.flight import touchdown_height
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import (
@@ -111,7 +113,7 @@ def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.nd
 
 
 # ------------------------------------------------------------------ compiled kernels
-@jit
+@jit_inline
 def desired_leg_force(ts: float, pz: np.ndarray, px: np.ndarray, py: np.ndarray, m: float,
                       g: float) -> tuple[float, float, float]:  # fmt: skip
     """Desired leg force ``F_leg,des(t_s)`` [N] of a stance plan, Eq. (28) with Eq. (1).
@@ -132,7 +134,7 @@ def stance_plan(cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return plan[0:5], plan[5:11], plan[11:17]
 
 
-@jit
+@jit_inline
 def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, float, float]:
     """The commanded leg force [N] at stance time ``ts`` [s] of the current plan, Eq. (28)."""
     pz, px, py = stance_plan(cs)
@@ -149,13 +151,13 @@ def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
     )  # fmt: skip
 
 
-@jit
+@jit_inline
 def _set_target(cs, leg, x, y):
     cs[CS_TARGET + 2 * leg] = x
     cs[CS_TARGET + 2 * leg + 1] = y
 
 
-@jit
+@jit_inline
 def _swing(cs, leg, t, z_floor):
     i = 2 * leg
     x, y, z = swing_reference(cs[CS_LIFTOFF + i], cs[CS_LIFTOFF + i + 1], cs[CS_T_LIFTOFF + leg],
@@ -222,7 +224,7 @@ def controller_tick(
     return 0
 
 
-@jit
+@jit_inline
 def guard_height(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> float:
     """Touchdown height ``z_TD`` [m] of the flight guard for the CoM state ``s`` (6,).
 
@@ -278,7 +280,7 @@ def controller_touchdown(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray
     return 0
 
 
-@jit
+@jit_inline
 def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bool:
     """Advance the stance timer by ``h`` [s], the plant now at time ``t`` [s].
 
@@ -298,8 +300,29 @@ def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bo
 
 
 # ------------------------------------------------------------------ Python interface
-@dataclass(frozen=True)
-class BIDCommand:
+def _state(name: str, state) -> np.ndarray:
+    s = np.array(state, dtype=float).reshape(-1)
+    if s.shape != (6,) or not np.all(np.isfinite(s)):
+        raise InvalidParameter(name, state, "a finite CoM state (x, y, z, xdot, ydot, zdot)")
+    return s
+
+
+class _Entry:
+    """A read-only attribute that reads one entry of the controller state ``cs``."""
+
+    def __init__(self, index: int, kind: type, doc: str) -> None:
+        self.index = index
+        self.kind = kind
+        self.__doc__ = doc
+
+    def __get__(self, obj, owner=None):
+        return self if obj is None else self.kind(obj.cs[self.index])
+
+    def __set__(self, obj, value) -> None:
+        raise AttributeError("the controller state changes only through its methods")
+
+
+class BIDCommand(NamedTuple):
     """The controller's output at a control tick.
 
     Attributes
@@ -322,13 +345,6 @@ class BIDCommand:
     force: np.ndarray
     feet: np.ndarray
     foot_targets: np.ndarray
-
-
-def _state(name: str, state) -> np.ndarray:
-    s = np.array(state, dtype=float).reshape(-1)
-    if s.shape != (6,) or not np.all(np.isfinite(s)):
-        raise InvalidParameter(name, state, "a finite CoM state (x, y, z, xdot, ydot, zdot)")
-    return s
 
 
 class BIDController:
@@ -370,6 +386,27 @@ class BIDController:
     Notes
     -----
     :func:`runlab.bid.simulate` runs the same compiled kernels inside its loop.
+
+    Examples
+    --------
+    A user's loop with the step ``dt``, simplified to one phase per tick (``integrate`` and
+    ``crossing`` are the user's plant: a point mass, and the time at which the CoM reaches
+    a height; ``tests/bid/test_controller.py`` has the full loop, events inside ticks)::
+
+        ctrl = BIDController(BIDParams(), constant(2.0), dt=dt)
+        ctrl.start(0.0, s)
+        for k in range(n):
+            t = k * dt
+            cmd = ctrl.control(t, s)               # feet, foot targets, force at t
+            if ctrl.phase == FLIGHT:
+                tau = crossing(s, ctrl.touchdown_height(s), dt)
+                s = integrate(s, dt if tau is None else tau, leg_force=None)
+                if tau is not None:
+                    foot = ctrl.touchdown(t + tau, s)   # then stance for dt - tau
+            else:
+                h = min(dt, ctrl.stance_time_left)
+                s = integrate(s, h, leg_force=ctrl.leg_force, t_s=ctrl.stance_time, foot=ctrl.foot)
+                ctrl.advance(t + h, h)                  # may take off: flight for dt - h
     """
 
     def __init__(
@@ -489,20 +526,10 @@ class BIDController:
         return bool(controller_advance(self.cs, self.cp, float(t), float(h)))
 
     # -------------------------------------------------------------- state
-    @property
-    def phase(self) -> int:
-        """``FLIGHT`` (0) or ``STANCE`` (1)."""
-        return int(self.cs[CS_PHASE])
-
-    @property
-    def leg(self) -> int:
-        """Stance leg in stance, next stance leg in flight (0 left, 1 right)."""
-        return int(self.cs[CS_LEG])
-
-    @property
-    def stance_time(self) -> float:
-        """Stance timer ``t_s`` [s] (0 at touchdown)."""
-        return float(self.cs[CS_TS])
+    phase = _Entry(CS_PHASE, int, "``FLIGHT`` (0) or ``STANCE`` (1).")
+    leg = _Entry(CS_LEG, int, "Stance leg in stance, next stance leg in flight (0 left, 1 right).")
+    stance_time = _Entry(CS_TS, float, "Stance timer ``t_s`` [s] (0 at touchdown).")
+    touchdown_time = _Entry(CS_T_TD, float, "Time of the last touchdown [s] (0 before the first).")
 
     @property
     def stance_time_left(self) -> float:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from runlab._jit import jit
+from runlab._jit import jit_inline
 from runlab.errors import InvalidParameter
 
 ForceProfile = Callable[[float], Sequence[float]]
@@ -40,7 +40,7 @@ STATUS_MESSAGES = {
 }
 
 
-@jit
+@jit_inline
 def applied_leg_force(
     fx: float, fy: float, fz: float, x: float, y: float, z: float, foot: np.ndarray,
     projection: bool,
@@ -69,7 +69,7 @@ def applied_leg_force(
     return f * ux, f * uy, f * uz
 
 
-@jit
+@jit_inline
 def _deriv(s, f_leg, foot, fext, m, g, projection, out):
     fx, fy, fz = applied_leg_force(f_leg[0], f_leg[1], f_leg[2], s[0], s[1], s[2], foot,
                                    projection)  # fmt: skip
@@ -81,7 +81,7 @@ def _deriv(s, f_leg, foot, fext, m, g, projection, out):
     out[5] = (fz + fext[2]) / m - g
 
 
-@jit
+@jit_inline
 def stance_rk4(
     s: np.ndarray, h: float, f_leg: np.ndarray, foot: np.ndarray, fext: np.ndarray, m: float,
     g: float, projection: bool, work: np.ndarray,
@@ -127,7 +127,7 @@ def stance_rk4(
         s[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
 
 
-@jit
+@jit_inline
 def flight_advance(s, h, fext, m, g):
     """Exact ballistic step of ``s`` (6,) in place over ``h`` under constant external force."""
     ax = fext[0] / m
@@ -141,11 +141,16 @@ def flight_advance(s, h, fext, m, g):
     s[5] += az * h
 
 
-@jit
+@jit_inline
 def touchdown_within(z, vz, az, z_td, h):
-    """Earliest ``tau`` in ``[0, h]`` with ``z(tau) = z_td`` and ``zdot(tau) < 0``, else -1.
+    """Earliest ``tau`` in ``[0, h]`` [s] with ``z(tau) = z_td`` and ``zdot(tau) < 0``, else -1.
 
-    The flight guard of Sec. III-A: CoM below ``z_TD`` with a negative vertical velocity.
+    The flight guard of Sec. III-A (CoM below ``z_TD`` with a negative vertical velocity) over
+    a step of ``h`` [s] from height ``z`` [m] and vertical velocity ``vz`` [m/s] under the
+    constant vertical acceleration ``az`` [m/s^2]. A CoM already at or below ``z_td`` and
+    descending gives 0. One below ``z_td`` but still rising is not reported at its apex
+    (there is no crossing from above): the next step, which starts below and descending,
+    reports it at 0.
     """
     if z <= z_td and vz < 0.0:
         return 0.0
@@ -167,7 +172,7 @@ def touchdown_within(z, vz, az, z_td, h):
     return best
 
 
-@jit
+@jit_inline
 def state_status(s: np.ndarray, z_floor: float) -> int:
     """0 for a valid CoM state ``s`` (6,); :data:`NON_FINITE_STATE` or :data:`COM_BELOW_FLOOR`."""
     for i in range(6):

@@ -12,19 +12,19 @@ is ``f_k * c_k`` except the innermost, ``(t * f_n) * c_n``, and ``a`` is added t
 lowest-order term before the rest. The planner's numbers depend on that order to the last bit
 (``tests/bid/test_poly.py`` pins it).
 
-:func:`poly` is one flat function (the short-polynomial cases aside) because numba does not
-inline calls between compiled functions reliably, and the planner evaluates ~90 of them per
-re-plan.
+:func:`poly` is kept small so that LLVM inlines it: an out-of-line call that passes an array
+costs a reference-count increment and decrement, and the planner evaluates ~90 polynomials
+per re-plan.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from runlab._jit import jit
+from runlab._jit import jit_inline
 
 
-@jit
+@jit_inline
 def _factor(k: int, d: int) -> float:
     """Falling factorial ``k! / (k - d)!``: the factor of ``c_k t^(k-d)`` in the d-th derivative."""
     f = 1
@@ -33,22 +33,7 @@ def _factor(k: int, d: int) -> float:
     return float(f)
 
 
-@jit
-def _short(c, t, d, a):
-    """:func:`poly` of a polynomial of degree ``n < d + 2`` (at most one term after ``c_d``)."""
-    n = len(c) - 1
-    if d > n:
-        low = 0.0
-    else:
-        low = _factor(d, d) * c[d]
-    if a is not None:
-        low = low + a
-    if d >= n:
-        return low
-    return low + t * _factor(n, d) * c[n]
-
-
-@jit
+@jit_inline
 def poly(c: np.ndarray, t: float, d: int, a: float | None = None) -> float:
     """The ``d``-th time derivative of ``sum_k c[k] t^k`` at ``t``, plus ``a`` if given.
 
@@ -72,12 +57,13 @@ def poly(c: np.ndarray, t: float, d: int, a: float | None = None) -> float:
         ``d^d/dt^d sum_k c[k] t^k`` (0 if ``d`` exceeds the degree), plus ``a``.
     """
     n = len(c) - 1
-    if n < d + 2:
-        return _short(c, t, d, a)
-    acc = _factor(n - 1, d) * c[n - 1] + t * _factor(n, d) * c[n]
-    for k in range(n - 2, d, -1):
-        acc = _factor(k, d) * c[k] + t * acc
+    if d >= n:  # a constant (or nothing) is left after d derivatives
+        low = _factor(n, d) * c[n] if d == n else 0.0
+        return low if a is None else low + a
+    p = t * _factor(n, d) * c[n]  # t (f_{k+1} c_{k+1} + ...), starting at (t f_n) c_n
+    for k in range(n - 1, d, -1):
+        p = t * (_factor(k, d) * c[k] + p)
     low = _factor(d, d) * c[d]
     if a is not None:
         low = low + a
-    return low + t * acc
+    return low + p

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from runlab._jit import jit
+from runlab._jit import jit, jit_inline
 from runlab.bid import plant
 from runlab.bid.controller import (
     CP_G,
@@ -87,9 +87,10 @@ S_MAXLEG = 37
 S_SIZE = 38
 
 
-@jit
-def _record_tick(rec, k, s, cs, cp, plan, foot, m, g, z_floor, projection):
-    """Record the state, the controller's outputs and the plant's leg force at tick ``k``."""
+@jit_inline
+def _record_tick(rec, k, s, cs):
+    """Record the state and the controller's outputs at tick ``k``; in flight the CMP column
+    holds the next foot target."""
     for i in range(6):
         rec[k, R_STATE + i] = s[i]
     rec[k, R_PHASE] = cs[CS_PHASE]
@@ -99,12 +100,14 @@ def _record_tick(rec, k, s, cs, cp, plan, foot, m, g, z_floor, projection):
     for i in range(4):
         rec[k, R_TARGETS + i] = cs[CS_TARGET + i]
     leg = int(cs[CS_LEG])
-    if cs[CS_PHASE] != STANCE:  # flight: no force; the CMP column holds the next foot target
-        rec[k, R_CMP] = cs[CS_TARGET + 2 * leg]
-        rec[k, R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
-        return
+    rec[k, R_CMP] = cs[CS_TARGET + 2 * leg]
+    rec[k, R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
+
+
+@jit_inline
+def _record_leg_force(rec, k, s, ts, cp, plan, foot, m, g, z_floor, projection):
+    """Record the commanded and the applied leg force, and the CMP of the latter, in stance."""
     pz, px, py = plan
-    ts = cs[CS_TS]
     fdx, fdy, fdz = desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
     fax, fay, faz = applied_leg_force(fdx, fdy, fdz, s[0], s[1], s[2], foot, projection)
     rec[k, R_FCMD] = fdx
@@ -122,7 +125,7 @@ def _record_tick(rec, k, s, cs, cp, plan, foot, m, g, z_floor, projection):
         rec[k, R_CMP + 1] = cmp_limit(ts, cp[CP_T_S], py, pz, z_floor)
 
 
-@jit
+@jit_inline
 def _record_apex(ap, na, t, s, fe, m, g, h):
     """Record the apex of the flight step ``[t, t + h]`` if it lies inside; return the count."""
     az = fe[2] / m - g
@@ -137,7 +140,7 @@ def _record_apex(ap, na, t, s, fe, m, g, h):
     return na
 
 
-@jit
+@jit_inline
 def _record_touchdown(row, t, s, cs):
     """Record a touchdown at ``t``: leg, foot, plan, state and the planned CoM at TD2."""
     row[S_T_TD] = t
@@ -161,7 +164,8 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
     """
     work = np.zeros((5, 6))
     f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
-    plan = stance_plan(cs)  # views into cs, made once: slicing per call costs refcounting
+    plan = stance_plan(cs)  # views into cs that follow each touchdown; made once, as every
+    # slice costs a reference-count increment and decrement
     pz, px, py = plan
     foot = cs[CS_FOOT : CS_FOOT + 3]
     mc = cp[CP_M]
@@ -179,7 +183,9 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
         if status != 0:
             t_fail = t
             break
-        _record_tick(rec, k, s, cs, cp, plan, foot, m, g, z_floor, projection)
+        _record_tick(rec, k, s, cs)
+        if cs[CS_PHASE] == STANCE:
+            _record_leg_force(rec, k, s, cs[CS_TS], cp, plan, foot, m, g, z_floor, projection)
         if k == nsteps:
             break
         # ---------------- plant over [t, t + dt]
@@ -217,7 +223,8 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
                 d = math.sqrt((s[0] - foot[0]) ** 2 + (s[1] - foot[1]) ** 2
                               + (s[2] - foot[2]) ** 2)  # fmt: skip
                 maxleg = max(maxleg, d)
-                if controller_advance(cs, cp, tt, h) and ns < st.shape[0]:
+                took_off = controller_advance(cs, cp, tt, h)
+                if took_off and ns < st.shape[0]:
                     st[ns, S_T_TO] = tt
                     st[ns, S_MAXLEG] = maxleg
                     for j in range(6):
@@ -331,7 +338,7 @@ def _vec(name, v, n):
 
 def _failure(status: int, t: float, state: np.ndarray) -> Failure:
     x, y, z = state[:3]
-    message = f"{MESSAGES[status]} (CoM at ({x:.4g}, {y:.4g}, {z:.4g}) m at t = {t:.6g} s)"
+    message = f"{MESSAGES[status]}, at t = {t:.6g} s with the CoM at ({x:.4g}, {y:.4g}, {z:.4g}) m"
     return Failure(REASONS[status], message, float(t), state.copy())
 
 
@@ -375,7 +382,7 @@ def simulate(
         height that the planner previews from the current state, Eq. (7), so that the plant
         and the preview agree when Eq. (7) lowers it. ``"desired"``: below the fixed
         ``z_floor + dz_TD`` (Sec. III-A read literally); then a flight whose apex is below
-        ``dz_TD`` touches down at the apex.
+        ``dz_TD`` touches down at the start of the first tick after its apex.
 
     Returns
     -------

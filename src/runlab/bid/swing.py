@@ -8,14 +8,14 @@ ends) and a quartic bump in z, ``SWING_CLEARANCE`` above the floor at mid-swing.
 
 from __future__ import annotations
 
-from runlab._jit import jit
+from runlab._jit import jit_inline
 from runlab.bid.poly import poly
 
 SWING_CLEARANCE = 0.1  # [m] apex height of the swing-foot reference above the floor
 _SMOOTHSTEP = (10.0, -15.0, 6.0)  # s(tau) = tau^3 (10 - 15 tau + 6 tau^2)
 
 
-@jit
+@jit_inline
 def swing_reference(
     x0: float, y0: float, t0: float, x1: float, y1: float, t1: float, t: float, z_floor: float
 ) -> tuple[float, float, float]:

@@ -1,0 +1,1 @@
+"""BID tests: planner, controller, plant, closed loop (Englsberger et al.)."""
