@@ -139,6 +139,11 @@ class PlanarBiped:
             self._foot_frames.append(fid)
         self.G = G
         self.data = m.createData()
+        self._upper = np.triu(np.ones((m.nv, m.nv), dtype=bool))
+
+    def _symmetric(self, M_upper: np.ndarray) -> np.ndarray:
+        """The full mass matrix from Pinocchio's upper triangle (``crba`` fills only that)."""
+        return np.where(self._upper, M_upper, M_upper.T)
 
     # ------------------------------------------------------------------ helpers
     @property
@@ -151,7 +156,7 @@ class PlanarBiped:
         """Joint-space mass matrix ``M(q)`` of Eq. (6), shape (7, 7)."""
         q = check_state("q", q)
         pin.crba(self.model, self.data, self.G @ q)
-        Mt = np.triu(self.data.M) + np.triu(self.data.M, 1).T
+        Mt = self._symmetric(self.data.M)
         return self.G.T @ Mt @ self.G
 
     def bias_forces(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -233,7 +238,7 @@ class PlanarBiped:
         m, d, G = self.model, self.data, self.G
         qt, vt = G @ q, G @ v
         pin.computeAllTerms(m, d, qt, vt)
-        Mt = np.triu(d.M) + np.triu(d.M, 1).T
+        Mt = self._symmetric(d.M)
         com = d.com[0][:2].copy()
         vcom = d.vcom[0][:2].copy()
         Jcom = d.Jcom[:2] @ G
