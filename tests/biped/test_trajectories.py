@@ -23,9 +23,14 @@ def fd_rates(path, t: float, h: float = 1e-6):
 @given(p0=F, v0=F, a0=F, p1=F, v1=F, a1=F, T=st.floats(0.05, 2.0))
 def test_quintic_meets_its_boundary_values_and_rates_are_derivatives(p0, v0, a0, p1, v1, a1, T):
     q = Quintic.fit(0.3, 0.3 + T, p0, v0, a0, p1, v1, a1)
-    for t, want in ((0.3, (p0, v0, a0)), (0.3 + T - 1e-12, (p1, v1, a1))):
+    eps = 1e-12  # just before the end: the path is held (zero rates) from t1 on
+    # Over eps the state moves by up to |jerk| eps (the acceleration) and less: bound the jerk
+    # of the fitted quintic by its coefficients.
+    c = q.coeffs[:, 0]
+    jerk = 6 * abs(c[3]) + 24 * abs(c[4]) * T + 60 * abs(c[5]) * T**2
+    for t, want in ((0.3, (p0, v0, a0)), (0.3 + T - eps, (p1, v1, a1))):
         got = [x[0] for x in q(t)]
-        np.testing.assert_allclose(got, want, atol=1e-6 * (1 + max(map(abs, want))))
+        np.testing.assert_allclose(got, want, atol=1e-6 * (1 + max(map(abs, want))) + jerk * eps)
     tm = 0.3 + 0.37 * T
     dp, dv = fd_rates(q, tm)
     _, v, a = q(tm)

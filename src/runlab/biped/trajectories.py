@@ -39,14 +39,6 @@ class Quintic:
         c345 = np.linalg.solve(A, rhs)
         return cls(t0, t0 + T, np.vstack([c0, c1, c2, c345]))
 
-    @classmethod
-    def hold(cls, t0: float, p) -> Quintic:
-        """A constant trajectory."""
-        p = np.atleast_1d(np.asarray(p, dtype=float))
-        c = np.zeros((6, p.size))
-        c[0] = p
-        return cls(t0, t0, c)
-
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity and acceleration at time ``t``."""
         return _eval(self.coeffs, self.t0, self.t1, float(t))
