@@ -38,7 +38,7 @@ from runlab.errors import InvalidParameter, StepFailure
 from runlab.hybrid.failure import Failure, HasFailure
 from runlab.hybrid.protocols import Controller
 from runlab.parameters import bool_param, choice_param, int_param, param, validate
-from runlab.units import rad
+from runlab.units import deg, rad
 
 
 @dataclass(frozen=True)
@@ -319,8 +319,8 @@ def simulate(
             drift = float(np.linalg.norm(feet[mode] - foot_anchor))
             res.max_constraint_drift = max(res.max_constraint_drift, drift)
         if abs(q[TH]) > opt.max_pitch:
-            fail("pitch_limit", f"|pitch| = {math.degrees(abs(q[TH])):.1f} deg > "
-                 f"{math.degrees(opt.max_pitch):.0f} deg", t)  # fmt: skip
+            fail("pitch_limit", f"|pitch| = {deg(abs(q[TH])):.1f} deg > "
+                 f"{deg(opt.max_pitch):.0f} deg", t)  # fmt: skip
         elif q[Y] < opt.min_hip_height:
             fail("hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m", t)
         elif any(feet[leg, 1] < -1e-6 for leg in (0, 1) if leg != mode):

@@ -5,7 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
+
+from runlab._jit import jit
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,7 @@ class Quintic:
         return _eval(self.coeffs, self.t0, self.t1, float(t))
 
 
-@njit(cache=True, nogil=True)
+@jit
 def _eval(c, t0, t1, t):
     n = c.shape[1]
     p, v, a = np.empty(n), np.zeros(n), np.zeros(n)
