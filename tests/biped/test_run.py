@@ -22,6 +22,7 @@ from runlab.biped.trunk import closed_loop_matrix, place_gains, stride_model
 from runlab.errors import InvalidParameter
 from runlab.experiments.secer_cinar import biped_run
 from runlab.slip import ApexState
+from support.controllers import ZeroTorque
 
 
 @pytest.fixture(scope="module")
@@ -163,16 +164,6 @@ def test_the_lower_foot_lands_first_and_is_stopped_by_the_impact(low_leg):
     the other's), applies the plastic impact (its velocity becomes zero), and pins it."""
     from runlab.biped import standing_configuration
 
-    class Passive:
-        def start(self, t, q, v, record=None):
-            pass
-
-        def control(self, t, q, v, mode):
-            return np.zeros(4)
-
-        def notify(self, event, t, q, v, leg):
-            self.last = (event, t, q.copy(), v.copy(), leg)
-
     robot = PlanarBiped()
     q0 = standing_configuration(robot.params, hip_height=0.9, leg_length=0.6)
     L = 0.8
@@ -181,8 +172,8 @@ def test_the_lower_foot_lands_first_and_is_stopped_by_the_impact(low_leg):
     q0[ia], q0[ib] = -math.pi / 2 + phi, -math.pi / 2 - phi
     v0 = np.zeros(7)
     v0[0], v0[1] = 0.5, -1.0
-    ctrl = Passive()
-    res = simulate(robot, ctrl, q0, v0, 0.3, stop=lambda r: getattr(ctrl, "last", None) is not None)
+    ctrl = ZeroTorque()
+    res = simulate(robot, ctrl, q0, v0, 0.3, stop=lambda r: ctrl.last is not None)
     td = [(t, leg) for t, k, leg in res.events if k == "touchdown"]
     assert td and td[0][1] == low_leg
     event, t_td, q, v, leg = ctrl.last

@@ -14,6 +14,7 @@ from scipy.integrate import solve_ivp
 from runlab.biped import standing_configuration
 from support import biped_reference as ref
 from support.biped_helpers import PARAMS, robot
+from support.controllers import ZeroTorque
 from support.kkt import flight_acceleration
 
 T_END = 0.5
@@ -103,17 +104,6 @@ def test_centroidal_angular_momentum_is_constant(flight):
     assert np.max(np.abs(L - L[0])) <= 1e-8 * max(1.0, abs(L[0]))
 
 
-class _ZeroTorque:
-    """A controller that commands nothing (the simulator's passive plant)."""
-
-    def start(self, t, q, v, record=None):
-        pass
-
-    def control(self, t, q, v, mode):
-        return np.zeros(4)
-
-    def notify(self, event, t, q, v, leg):
-        pass
 
 
 @pytest.mark.parametrize("dynamics", ["compiled", "pinocchio"])
@@ -136,7 +126,7 @@ def test_simulator_passive_flight_matches_a_reference_integration(dynamics):
     times = np.linspace(0.0, t_end, 16)
     sol = solve_ivp(rhs, (0.0, t_end), np.concatenate([q0, v0]), method="DOP853",
                     rtol=1e-11, atol=1e-12, t_eval=times)  # fmt: skip
-    res = simulate(r, _ZeroTorque(), q0, v0, t_end, options=SimOptions(dynamics=dynamics))
+    res = simulate(r, ZeroTorque(), q0, v0, t_end, options=SimOptions(dynamics=dynamics))
     assert res.failure is None and not any(k == "touchdown" for _, k, _ in res.events)
     assert np.ptp(res.q[:, 2]) > 0.05  # the legs' motion turns the trunk
     for k, tk in enumerate(times):
