@@ -141,7 +141,7 @@ def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, floa
     return desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
 
 
-@jit
+@jit_inline
 def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
     side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
     return preview_kernel(
@@ -188,7 +188,7 @@ def controller_start(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, le
         cs[CS_FEET + 3 * i + 2] = cp[CP_Z_FLOOR]
 
 
-@jit
+@jit_inline
 def controller_tick(
     cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, nom_x: float, nom_y: float,
     vx: float, vy: float, phi: float, yaw: float,

@@ -28,7 +28,7 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.bid.params import BIDParams
-from runlab.bid.poly import poly
+from runlab.bid.poly import poly, quartic
 from runlab.bid.vertical import InfeasiblePlan, _finite
 from runlab.errors import InvalidParameter
 
@@ -118,10 +118,10 @@ def horizontal_coefficients(
     sbb = 0.0
     for i in range(n):
         t = (i + 0.5) * T / n
-        fz = poly(pz, t, 2, g)
+        fz = quartic(pz, t, 2, g)
         if not fz > 0.0:
             return 2, math.nan, math.nan
-        h = (poly(pz, t, 0) - z_floor) / fz
+        h = (quartic(pz, t, 0) - z_floor) / fz
         t2 = t * t
         t3 = t2 * t
         a = chi_td + chidot_td * t + q3 * t3 + q4 * t3 * t - h * (6.0 * q3 * t + 12.0 * q4 * t2)

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from runlab._jit import jit
+from runlab._jit import jit, jit_inline
 from runlab.bid.flight import predict_touchdown
 from runlab.bid.horizontal import chi_takeoff, horizontal_coefficients
 from runlab.bid.params import BIDParams
@@ -83,14 +83,14 @@ def sway_target(px, py, vx, vy, phi, yaw, dt, side, sway):
     return (px + vx * dt - side * sway * math.sin(h), py + vy * dt + side * sway * math.cos(h))
 
 
-@jit
+@jit_inline
 def _failed(pv, status):
     """Mark the preview ``pv`` failed with ``status``; return the status."""
     pv[PV_STATUS] = status
     return status
 
 
-@jit
+@jit_inline
 def _stance_then_flight(T_s, g, z_td, vz_td, z_apex, z_floor, dz_TD, d_min, pz):
     """Vertical plan of one stance (Eqs. 8-17) into ``pz``, then the flight after it (5-7).
 

@@ -70,15 +70,10 @@ def applied_leg_force(
 
 
 @jit_inline
-def _deriv(s, f_leg, foot, fext, m, g, projection, out):
-    fx, fy, fz = applied_leg_force(f_leg[0], f_leg[1], f_leg[2], s[0], s[1], s[2], foot,
-                                   projection)  # fmt: skip
-    out[0] = s[3]
-    out[1] = s[4]
-    out[2] = s[5]
-    out[3] = (fx + fext[0]) / m
-    out[4] = (fy + fext[1]) / m
-    out[5] = (fz + fext[2]) / m - g
+def _deriv(x, y, z, fx, fy, fz, foot, fext, m, g, projection):
+    """Acceleration (3 floats) [m/s^2] of the CoM at ``(x, y, z)`` under the commanded force."""
+    ax, ay, az = applied_leg_force(fx, fy, fz, x, y, z, foot, projection)
+    return (ax + fext[0]) / m, (ay + fext[1]) / m, (az + fext[2]) / m - g
 
 
 @jit_inline
@@ -108,23 +103,27 @@ def stance_rk4(
     work
         (5, 6) scratch array.
     """
-    k1 = work[0]
-    k2 = work[1]
-    k3 = work[2]
-    k4 = work[3]
-    tmp = work[4]
-    _deriv(s, f_leg[0], foot, fext, m, g, projection, k1)
-    for i in range(6):
-        tmp[i] = s[i] + 0.5 * h * k1[i]
-    _deriv(tmp, f_leg[1], foot, fext, m, g, projection, k2)
-    for i in range(6):
-        tmp[i] = s[i] + 0.5 * h * k2[i]
-    _deriv(tmp, f_leg[1], foot, fext, m, g, projection, k3)
-    for i in range(6):
-        tmp[i] = s[i] + h * k3[i]
-    _deriv(tmp, f_leg[2], foot, fext, m, g, projection, k4)
-    for i in range(6):
-        s[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+    # Scalars only: a row view of ``work`` or ``f_leg`` costs a reference-count pair per
+    # use in compiled code (``work`` stays in the signature for callers).
+    x0, y0, z0, u0, v0, w0 = s[0], s[1], s[2], s[3], s[4], s[5]
+    a1x, a1y, a1z = _deriv(x0, y0, z0, f_leg[0, 0], f_leg[0, 1], f_leg[0, 2], foot, fext, m, g,
+                           projection)  # fmt: skip
+    hh = 0.5 * h
+    u2, v2, w2 = u0 + hh * a1x, v0 + hh * a1y, w0 + hh * a1z
+    a2x, a2y, a2z = _deriv(x0 + hh * u0, y0 + hh * v0, z0 + hh * w0, f_leg[1, 0], f_leg[1, 1],
+                           f_leg[1, 2], foot, fext, m, g, projection)  # fmt: skip
+    u3, v3, w3 = u0 + hh * a2x, v0 + hh * a2y, w0 + hh * a2z
+    a3x, a3y, a3z = _deriv(x0 + hh * u2, y0 + hh * v2, z0 + hh * w2, f_leg[1, 0], f_leg[1, 1],
+                           f_leg[1, 2], foot, fext, m, g, projection)  # fmt: skip
+    u4, v4, w4 = u0 + h * a3x, v0 + h * a3y, w0 + h * a3z
+    a4x, a4y, a4z = _deriv(x0 + h * u3, y0 + h * v3, z0 + h * w3, f_leg[2, 0], f_leg[2, 1],
+                           f_leg[2, 2], foot, fext, m, g, projection)  # fmt: skip
+    s[0] = x0 + h * (u0 + 2.0 * u2 + 2.0 * u3 + u4) / 6.0
+    s[1] = y0 + h * (v0 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0
+    s[2] = z0 + h * (w0 + 2.0 * w2 + 2.0 * w3 + w4) / 6.0
+    s[3] = u0 + h * (a1x + 2.0 * a2x + 2.0 * a3x + a4x) / 6.0
+    s[4] = v0 + h * (a1y + 2.0 * a2y + 2.0 * a3y + a4y) / 6.0
+    s[5] = w0 + h * (a1z + 2.0 * a2z + 2.0 * a3z + a4z) / 6.0
 
 
 @jit_inline

@@ -56,7 +56,19 @@ def poly(c: np.ndarray, t: float, d: int, a: float | None = None) -> float:
     float
         ``d^d/dt^d sum_k c[k] t^k`` (0 if ``d`` exceeds the degree), plus ``a``.
     """
-    n = len(c) - 1
+    return _horner(c, t, d, a, len(c) - 1)
+
+
+@jit_inline
+def quartic(c: np.ndarray, t: float, d: int, a: float | None = None) -> float:
+    """:func:`poly` of a quartic (``c`` of length 5, the vertical plans), with the same
+    operations: the degree known to the compiler lets it unroll the loop, for hot loops."""
+    return _horner(c, t, d, a, 4)
+
+
+@jit_inline
+def _horner(c, t, d, a, n):
+    """:func:`poly` for the degree ``n``."""
     if d >= n:  # a constant (or nothing) is left after d derivatives
         low = _factor(n, d) * c[n] if d == n else 0.0
         return low if a is None else low + a

@@ -44,7 +44,6 @@ from runlab.bid.controller import (
     controller_touchdown,
     desired_leg_force,
     guard_height,
-    stance_plan,
 )
 from runlab.bid.horizontal import cmp_limit
 from runlab.bid.params import BIDParams
@@ -155,6 +154,15 @@ def _record_touchdown(row, t, s, cs):
     row[S_TARGET2 + 1] = cs[CS_PV + PV_TARGET2 + 1]
 
 
+@jit_inline
+def _copy_stance(cs, plan, foot):
+    """Copy the controller's stance plan (17,) and stance foot (3,) out of ``cs``."""
+    for j in range(17):
+        plan[j] = cs[CS_PLAN + j]
+    for j in range(3):
+        foot[j] = cs[CS_FOOT + j]
+
+
 @jit
 def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection, rec, st, ap):
     """Run controller and plant over ``nsteps`` ticks, recording into ``rec``, ``st``, ``ap``.
@@ -164,10 +172,14 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
     """
     work = np.zeros((5, 6))
     f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
-    plan = stance_plan(cs)  # views into cs that follow each touchdown; made once, as every
-    # slice costs a reference-count increment and decrement
+    # The stance plan and foot, copied from cs at each touchdown (they change only there):
+    # private arrays, which the compiler knows no store to rec, s or st can alias, so their
+    # entries stay in registers (reading them through cs cost ~15% of the loop).
+    plan_buf = np.zeros(17)
+    foot = np.zeros(3)
+    _copy_stance(cs, plan_buf, foot)
+    plan = (plan_buf[0:5], plan_buf[5:11], plan_buf[11:17])
     pz, px, py = plan
-    foot = cs[CS_FOOT : CS_FOOT + 3]
     mc = cp[CP_M]
     gc = cp[CP_G]
     ns = 0
@@ -206,6 +218,7 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
                 status = controller_touchdown(cs, cp, tt, s)
                 if status != 0:
                     break
+                _copy_stance(cs, plan_buf, foot)
                 maxleg = 0.0
                 if ns < st.shape[0]:
                     _record_touchdown(st[ns], tt, s, cs)
