@@ -36,6 +36,7 @@ bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_slip.py
 	$(PY) benchmarks/bench_biped.py
 	$(PY) benchmarks/bench_bid.py
+	$(PY) benchmarks/bench_templates.py
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

@@ -113,7 +113,50 @@ def test_biped_run_without_trunk_control(tmp_path, capsys):
         (["biped", "run", "--schedule", "zigzag"], "--schedule"),
         (["biped", "run", "--eigenvalues", "0.4", "0.5", "1.5"], "eigenvalues"),
         (["biped", "run", "--apex-height", "0.2"], "apex"),
+        (["biped", "run", "--controller", "hzd"], "--controller"),
+        (["biped", "sweep", "--controller", "hzd"], "--controller"),
     ],
 )
 def test_biped_bad_input_is_one_line_nonzero(argv, needle, tmp_path):
     assert_one_line_error(argv, needle, tmp_path)
+
+
+def test_biped_run_both_controllers_same_keys_and_pitch_table(tmp_path, capsys):
+    rc = main(["biped", "run", "--speed", "1", "--steps", "2", "--controller", "both",
+               "--out", str(tmp_path), "--json"])  # fmt: skip
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out)
+    mom, tsl = s["controllers"]["momentum"], s["controllers"]["tslip-vppc"]
+    assert set(mom) == set(tsl)
+    assert mom["config"]["controller"] == "momentum" and tsl["config"]["controller"] == "tslip-vppc"
+    assert [row["step"] for row in s["pitch_table"]] == [0, 1, 2]
+    assert s["pitch_table"][2]["tslip-vppc_pitch_deg"] == tsl["apex_pitch_deg"][2]
+    assert set(s["claims"]) == {"momentum", "tslip-vppc"}
+    assert (tmp_path / "biped_compare_apex.png").stat().st_size > 10_000
+
+
+def test_biped_run_tslip_vppc_has_the_momentum_keys(tmp_path, capsys):
+    keys = []
+    for ctrl in ("momentum", "tslip-vppc"):
+        assert main(["biped", "run", "--speed", "2", "--steps", "2", "--controller", ctrl,
+                     "--out", str(tmp_path), "--json"]) == 0  # fmt: skip
+        s = json.loads(capsys.readouterr().out)
+        keys.append(set(s))
+        assert not s["fell"]
+    assert keys[0] == keys[1]
+    assert s["dx_u_m"] == [0.0, 0.0] and all(d is not None for d in s["vpp_distance_m"])
+
+
+def test_biped_sweep_both_controllers_cells(tmp_path, capsys):
+    rc = main(["biped", "sweep", "--speeds", "1", "--link-masses", "0.5", "--steps", "3",
+               "--settle", "1", "--controller", "both", "--out", str(tmp_path),
+               "--json"])  # fmt: skip
+    assert rc == 0
+    s = json.loads(capsys.readouterr().out)
+    assert [c["controller"] for c in s["cells"]] == ["momentum", "tslip-vppc"]
+    for c in s["cells"]:
+        for key in ("speed", "link_mass", "controller", "steps_completed", "fell",
+                    "max_apex_pitch_deg", "rms_pitch_deg"):  # fmt: skip
+            assert key in c
+        assert c["speed"] == 1.0 and c["link_mass"] == 0.5 and c["steps_completed"] == 3
+    assert (tmp_path / "biped_sweep.png").stat().st_size > 10_000

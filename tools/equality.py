@@ -10,8 +10,9 @@ The studies are those the architecture issue names: ``runlab demo``, ``runlab bi
 They run through the installed ``runlab`` command, so a capture of an older commit is
 ``PYTHONPATH=<old checkout>/src python tools/equality.py capture DIR``.
 
-Keys that hold timings (wall time, real-time factor) are left out of the comparison. Every
-other number must be equal; ``--tol`` (default 0) allows a relative difference, for a change
+Keys that hold timings (wall time, real-time factor) are left out of the comparison, and so
+are keys that only the new summaries have (later features add keys). Every other number must
+be equal; ``--tol`` (default 0) allows a relative difference, for a change
 that has to reorder a floating-point formula (the issue's bound is 1e-12).
 """
 
@@ -55,8 +56,10 @@ def _walk(a, b, path: str, tol: float, diffs: list[str]) -> None:
         for k in sorted(set(a) | set(b)):
             if k in TIMING_KEYS:
                 continue
-            if k not in a or k not in b:
-                diffs.append(f"{path}.{k}: only in {'new' if k in b else 'base'}")
+            if k not in a:  # a key that a later change added: no number of the base moved
+                continue
+            if k not in b:
+                diffs.append(f"{path}.{k}: only in base")
                 continue
             _walk(a[k], b[k], f"{path}.{k}", tol, diffs)
     elif isinstance(a, list) and isinstance(b, list):

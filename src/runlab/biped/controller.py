@@ -179,9 +179,10 @@ class SlipEmbeddingController:
         self._slip_cache: tuple = (None, None, None, None)  # (t, plan, td_shift, state)
 
     # ---------------------------------------------------------------- planning
-    def _plan_stride(self, t: float, c: np.ndarray, cv: np.ndarray) -> None:
+    def _plan_stride(self, t: float, c: np.ndarray, cv: np.ndarray, th: float,
+                     thd: float) -> None:  # fmt: skip
         self._lo_state = (t, c, cv)
-        self._plan = self.planner.plan(MeasuredState("liftoff", t, c, cv))
+        self._plan = self.planner.plan(MeasuredState("liftoff", t, c, cv, th, thd))
         self._apex_pending = True
 
     def _ballistic(self, t: float):
@@ -293,7 +294,7 @@ class SlipEmbeddingController:
     def _start_flight(self, t: float, q: np.ndarray, v: np.ndarray, lifted: int) -> None:
         """Plan from the flight state, aim the primary foot and lift the ``lifted`` one."""
         r = self.robot
-        self._plan_stride(t, r.com(q), r.com_velocity(q, v))
+        self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]))
         f = r.foot_position(q, self.primary)
         fv = r.foot_jacobian(q, self.primary) @ v
         self._foot_y = None
@@ -341,9 +342,14 @@ class SlipEmbeddingController:
         if self._plan.log is not None:
             self._record("stride", self._plan.log)
         if self._stance_foot is None or t < self._plan.t0 + self._plan.t_touchdown:
-            # Re-aim the primary foot from its current desired state.
+            # Re-aim the primary foot from its current desired state; a plan whose
+            # touchdown time moved (TSLIP-VPPC re-plans the stride) re-times the foot too.
             p, vv, a = self._primary_foot(t)
-            self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
+            t_td = self._plan.t0 + self._plan.t_touchdown
+            if t_td != self._foot_x.t1 and t_td > t + 1e-3 and self._stance_foot is None:
+                self._fit_primary_foot(t, p, vv, a)
+            else:
+                self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
 
     def reference(self, t: float, mode: int) -> np.ndarray:
         """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""

@@ -86,8 +86,9 @@ class StrideLog:
     damping: float
     touchdown_angle: float
     exact: bool
-    predicted_next: tuple[float, float] | None = None  # LTV prediction of (th, thdot)
+    predicted_next: tuple[float, float] | None = None  # predicted next (th, thdot)
     gains: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    vpp: tuple[float, float] | None = None  # TSLIP-VPPC: (vpp_angle [rad], vpp_distance [m])
 
 
 @dataclass(frozen=True)

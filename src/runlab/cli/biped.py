@@ -10,23 +10,37 @@ from runlab.cli.common import add_output_args, command, emit, group, param_flag,
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from runlab.biped import BipedParams, ControllerParams
-    from runlab.experiments.secer_cinar import biped_run
+    from runlab.experiments.outputs import write_outputs
+    from runlab.experiments.secer_cinar import biped_run, fig5_compare
 
+    both = args.controller == "both"
     cfg = biped_run.BipedRunConfig(
         speed=args.speed, apex_height=args.apex_height, steps=args.steps,
         schedule=args.schedule, robot=BipedParams(link_mass=args.link_mass),
         controller=ControllerParams(eigenvalues=tuple(args.eigenvalues),
                                     trunk_control=not args.no_trunk_control),
+        strategy="momentum" if both else args.controller,
     )  # fmt: skip
-    with progress(cfg.steps, "biped strides", not args.json) as update:
-        result = biped_run.run(cfg, progress=update)
-    paths = biped_run.write(result, args.out, animate=args.animate)
+    if both and args.animate:
+        sys.stderr.write("runlab: --animate needs one controller, not --controller both\n")
+        return 2
+    total = cfg.steps * (2 if both else 1)
+    with progress(total, "biped strides", not args.json) as update:
+        result = (fig5_compare if both else biped_run).run(cfg, progress=update)
+    if both:
+        paths = write_outputs(fig5_compare.plot(result), result.summary, args.out,
+                              "biped_compare")  # fmt: skip
+        summaries = result.summary["controllers"]
+    else:
+        paths = biped_run.write(result, args.out, animate=args.animate)
+        summaries = {cfg.strategy: result.summary}
     emit(result.summary, paths, args.json)
-    if result.summary["fell"]:
-        sys.stderr.write(f"runlab: the biped fell after {result.summary['steps_completed']} "
-                         f"steps: {result.summary['failure_message']}\n")  # fmt: skip
-        return 1
-    return 0
+    fell = [n for n, s in summaries.items() if s["fell"]]
+    for n in fell:
+        s = summaries[n]
+        sys.stderr.write(f"runlab: the biped ({n}) fell after {s['steps_completed']} steps: "
+                         f"{s['failure_message']}\n")  # fmt: skip
+    return 1 if fell else 0
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
@@ -36,9 +50,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     cfg = fig4_sweep.SweepConfig(
         speeds=tuple(args.speeds), link_masses=tuple(args.link_masses),
         apex_height=args.apex_height, steps=args.steps, settle=args.settle,
-        trunk_control=not args.no_trunk_control, jobs=args.jobs,
+        trunk_control=not args.no_trunk_control, jobs=args.jobs, controller=args.controller,
     )  # fmt: skip
-    n = len(cfg.speeds) * len(cfg.link_masses)
+    n = len(cfg.cells())
     with progress(n, "biped sweep cells", not args.json) as update:
         result = fig4_sweep.run(cfg, progress=update)
     summary = result.summary
@@ -47,21 +61,23 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if not args.json:
         for c in summary["cells"]:
             dev = "fell" if c["fell"] else f"{c['pitch_deviation_deg']:.4f} deg"
-            print(f"  m_l {c['link_mass_kg']:g} kg, {c['speed_m_per_s']:g} m/s: {dev}")
+            print(f"  {c['controller']}: m_l {c['link_mass_kg']:g} kg, "
+                  f"{c['speed_m_per_s']:g} m/s: {dev}")  # fmt: skip
     return 0 if summary["all_completed"] else 1
 
 
 def add_commands(sub) -> None:
     """The ``biped`` command group."""
     from runlab.biped import BipedParams, ControllerParams
-    from runlab.experiments.secer_cinar.biped_run import BipedRunConfig
+    from runlab.experiments.secer_cinar.biped_run import STRATEGIES, BipedRunConfig
     from runlab.experiments.secer_cinar.fig4_sweep import SweepConfig
 
     bsub = group(sub, "biped", "full-order planar biped running SLIP-like")
     run = command(bsub, "run", "simulate the biped under SLIP embedding and trunk control",
                   _cmd_run, "Simulate the ATRIAS-like planar biped (Secer & Cinar) tracking "
                   "dead-beat SLIP strides, with the momentum-based foot placement keeping the "
-                  "trunk upright.")  # fmt: skip
+                  "trunk upright, or dead-beat TSLIP-VPPC strides (the paper's "
+                  "baseline).")  # fmt: skip
     for flag, cls, name, text in (
         ("--speed", BipedRunConfig, "speed", "target apex speed"),
         ("--apex-height", BipedRunConfig, "apex_height", "target apex COM height"),
@@ -73,6 +89,9 @@ def add_commands(sub) -> None:
          "closed-loop eigenvalues of the trunk PID"),
     ):  # fmt: skip
         param_flag(run, flag, cls, name, text)
+    run.add_argument("--controller", choices=[*STRATEGIES, "both"], default="momentum",
+                     help="momentum-based foot placement (the paper's), the TSLIP-VPPC "
+                     "baseline, or both on the same schedule (Fig. 5) [default: momentum]")
     run.add_argument("--no-trunk-control", action="store_true",
                      help="turn the momentum-based foot placement off")  # fmt: skip
     add_output_args(run)
@@ -89,6 +108,7 @@ def add_commands(sub) -> None:
         ("--steps", "steps", "strides per cell"),
         ("--settle", "settle", "first stride counted in the deviation"),
         ("--jobs", "jobs", "worker processes"),
+        ("--controller", "controller", "which controllers to run"),
     ):  # fmt: skip
         param_flag(sw, flag, SweepConfig, name, text)
     sw.add_argument("--no-trunk-control", action="store_true")

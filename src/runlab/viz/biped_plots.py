@@ -14,7 +14,10 @@ def plot_apex(run) -> plt.Figure:
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, layout="constrained")
     k = np.arange(len(s["apex_height"]))
     kt = np.arange(1, len(s["target_height"]) + 1)
-    label = "proposed (trunk control)" if s["config"]["trunk_control"] else "no trunk control"
+    if s["config"].get("controller") == "tslip-vppc":
+        label = "TSLIP-VPPC"
+    else:
+        label = "proposed (trunk control)" if s["config"]["trunk_control"] else "no trunk control"
     axes[0].plot(kt, s["target_height"], "s", mfc="none", color="0.5", label="target")
     axes[0].plot(k, s["apex_height"], ".-", label=label)
     axes[0].set_ylabel("apex height [m]")
@@ -30,6 +33,36 @@ def plot_apex(run) -> plt.Figure:
     if s["fell"]:
         title += f" (fell: {s['failure_reason']})"
     fig.suptitle(title)
+    return fig
+
+
+#: Figs. 4 and 5 of Secer & Cinar: the proposed controller solid blue, TSLIP-VPPC dashed orange.
+CONTROLLER_STYLE = {"momentum": ("C0", "-", "proposed (momentum-based)"),
+                    "tslip-vppc": ("C1", "--", "TSLIP-VPPC")}  # fmt: skip
+
+
+def plot_apex_comparison(summaries: dict) -> plt.Figure:
+    """Fig. 5: apex height, speed and pitch per step, one line per controller."""
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, layout="constrained")
+    first = next(iter(summaries.values()))
+    kt = np.arange(1, len(first["target_height"]) + 1)
+    axes[0].plot(kt, first["target_height"], "s", mfc="none", color="0.5", label="target")
+    axes[1].plot(kt, first["target_speed"], "s", mfc="none", color="0.5")
+    for name, s in summaries.items():
+        color, ls, label = CONTROLLER_STYLE[name]
+        k = np.arange(len(s["apex_height"]))
+        if s["fell"]:
+            label += f" (fell after {s['steps_completed']})"
+        axes[0].plot(k, s["apex_height"], ls, color=color, marker=".", label=label)
+        axes[1].plot(k, s["apex_speed"], ls, color=color, marker=".")
+        axes[2].plot(k, s["apex_pitch_deg"], ls, color=color, marker=".")
+    axes[0].set_ylabel("apex height [m]")
+    axes[1].set_ylabel("apex speed [m/s]")
+    axes[2].axhline(0.0, color="k", lw=0.6)
+    axes[2].set_ylabel("apex pitch [deg]")
+    axes[2].set_xlabel("apex k")
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"Fig. 5: transient running, m_l = {first['config']['link_mass_kg']} kg")
     return fig
 
 

@@ -23,6 +23,9 @@ from runlab.slip.params import ApexState
 from runlab.slip.schedule import transient_fig5
 from runlab.units import deg, rad
 
+#: The two controllers that Figs. 4 and 5 compare.
+STRATEGIES = ("momentum", "tslip-vppc")
+
 
 @dataclass(frozen=True)
 class BipedRunConfig:
@@ -40,7 +43,11 @@ class BipedRunConfig:
     robot : BipedParams
         The robot (Fig. 4 sweeps ``link_mass``).
     controller : ControllerParams
-        Gains; ``trunk_control`` turns the momentum-based foot placement on or off.
+        Gains and contact shaping (shared by both strategies); ``trunk_control`` turns the
+        momentum-based foot placement on or off.
+    strategy : str
+        ``"momentum"`` (Secer & Cinar's dead-beat SLIP with momentum-based foot placement) or
+        ``"tslip-vppc"`` (the baseline, :mod:`runlab.biped.tslip_vppc`).
     sim : SimOptions
     """
 
@@ -50,6 +57,7 @@ class BipedRunConfig:
     schedule: str = choice_param("constant", ("constant", "transient"))
     robot: BipedParams = field(default_factory=BipedParams)
     controller: ControllerParams = field(default_factory=ControllerParams)
+    strategy: str = choice_param("momentum", STRATEGIES, source="Secs. IV-A, IV-B")
     sim: SimOptions = field(default_factory=SimOptions)
 
     def __post_init__(self) -> None:
@@ -92,9 +100,16 @@ def run(config: BipedRunConfig = FULL,
     import time
 
     start, targets = targets_for(config)
+    robot = PlanarBiped(config.robot)
     wall0 = time.perf_counter()
-    r = biped.run(PlanarBiped(config.robot), targets, controller=config.controller,
-            options=config.sim, start=start, progress=progress)  # fmt: skip
+    ctrl = config.controller
+    if config.strategy == "tslip-vppc":
+        from runlab.biped.tslip_vppc import tslip_vppc_controller
+
+        ctrl = tslip_vppc_controller(robot, targets, config.controller,
+                                     dynamics=config.sim.dynamics)  # fmt: skip
+    r = biped.run(robot, targets, controller=ctrl, options=config.sim, start=start,
+                  progress=progress)  # fmt: skip
     wall = time.perf_counter() - wall0
     return BipedRunResult(config, r, summarize(config, r, wall))
 
@@ -123,7 +138,7 @@ def summarize(cfg: BipedRunConfig, r: BipedRun, wall: float) -> dict:
             "speed_m_per_s": cfg.speed, "apex_height_m": cfg.apex_height, "steps": cfg.steps,
             "link_mass_kg": cfg.robot.link_mass, "trunk_control": cfg.controller.trunk_control,
             "schedule": cfg.schedule, "control_rate_hz": 1.0 / cfg.sim.dt,
-            "eigenvalues": list(cfg.controller.eigenvalues),
+            "eigenvalues": list(cfg.controller.eigenvalues), "controller": cfg.strategy,
         },
         "steps_completed": n,
         "fell": r.fell,
@@ -141,6 +156,10 @@ def summarize(cfg: BipedRunConfig, r: BipedRun, wall: float) -> dict:
         "steps_before_pitch_30deg": over30,
         "time_to_pitch_30deg_s": t30,
         "dx_u_m": [s.dx_u for s in r.strides[: cfg.steps]],
+        "vpp_distance_m": [None if s.vpp is None else s.vpp[1] for s in r.strides[: cfg.steps]],
+        "vpp_angle_rad": [None if s.vpp is None else s.vpp[0] for s in r.strides[: cfg.steps]],
+        "deadbeat_exact": [bool(s.exact) for s in r.strides[: cfg.steps]],
+        "rms_pitch_deg": float(deg(np.sqrt(np.mean(res.q[:, TH] ** 2)))),
         "com_tracking_rms_m": float(np.sqrt(np.mean(stance**2))) if stance.size else None,
         "max_friction_ratio": float(np.nanmax(fr)) if np.any(np.isfinite(fr)) else 0.0,
         "max_constraint_drift_m": res.max_constraint_drift,

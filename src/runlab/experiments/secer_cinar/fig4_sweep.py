@@ -1,10 +1,11 @@
-"""Steady-state running over speeds and link masses (Secer & Cinar, Fig. 4; the proposed
-controller's half).
+"""Steady-state running over speeds and link masses (Secer & Cinar, Fig. 4), for the proposed
+controller, TSLIP-VPPC, or both.
 
 Each cell runs :mod:`runlab.experiments.secer_cinar.biped_run` at a constant apex target
-(through :func:`runlab.sweep.sweep`) and reports
-the postural deviation: the largest ``|th|`` at the apexes from stride ``settle`` on. The
-paper's claim for its controller is zero steady-state deviation everywhere (integral action).
+(through :func:`runlab.sweep.sweep`) and reports the postural deviation: the largest ``|th|``
+at the apexes from stride ``settle`` on, and the RMS pitch over the whole run. The paper
+claims zero steady-state deviation everywhere for its controller (integral action), and a
+deviation that grows with speed and leg mass for TSLIP-VPPC.
 """
 
 from __future__ import annotations
@@ -17,7 +18,8 @@ import numpy as np
 from runlab.biped import BipedParams, ControllerParams
 from runlab.errors import InvalidParameter
 from runlab.experiments.secer_cinar import biped_run
-from runlab.parameters import bool_param, int_param, param, tuple_param, validate
+from runlab.experiments.secer_cinar.biped_run import STRATEGIES
+from runlab.parameters import bool_param, choice_param, int_param, param, tuple_param, validate
 from runlab.sweep import sweep
 
 
@@ -38,6 +40,8 @@ class SweepConfig:
     settle : int
         First stride counted in the deviation.
     trunk_control : bool
+    controller : str
+        ``"momentum"``, ``"tslip-vppc"`` or ``"both"``.
     """
 
     speeds: tuple[float, ...] = tuple_param((0.0, 1.0, 2.0, 3.0, 4.0), unit="m/s",
@@ -49,6 +53,7 @@ class SweepConfig:
     steps: int = int_param(50, lo=1)
     settle: int = int_param(15, lo=0)
     trunk_control: bool = bool_param(True)
+    controller: str = choice_param("momentum", (*STRATEGIES, "both"), source="Fig. 4")
     jobs: int = int_param(1, lo=1, hi=256, doc="worker processes")
 
     def __post_init__(self) -> None:
@@ -59,17 +64,27 @@ class SweepConfig:
             )
         self.cells()  # validates every cell here, not in the worker processes
 
+    @property
+    def strategies(self) -> tuple[str, ...]:
+        """The controllers run."""
+        return STRATEGIES if self.controller == "both" else (self.controller,)
+
     def cells(self) -> list[biped_run.BipedRunConfig]:
-        """One run config per (link mass, speed), link masses outermost."""
+        """One run config per (controller, link mass, speed), controllers outermost."""
         ctrl = ControllerParams(trunk_control=self.trunk_control)
         return [biped_run.BipedRunConfig(speed=v, apex_height=self.apex_height,
                                          steps=self.steps, robot=BipedParams(link_mass=m),
-                                         controller=ctrl)
-                for m in self.link_masses for v in self.speeds]  # fmt: skip
+                                         controller=ctrl, strategy=c)
+                for c in self.strategies for m in self.link_masses
+                for v in self.speeds]  # fmt: skip
 
 
 FULL = SweepConfig()
 FAST = SweepConfig(speeds=(0.0, 2.0), link_masses=(0.5,), steps=4, settle=1)
+#: Fig. 4 in full: both controllers on the whole grid.
+COMPARE = SweepConfig(controller="both")
+COMPARE_FAST = SweepConfig(speeds=(0.0, 2.0), link_masses=(0.5,), steps=4, settle=1,
+                           controller="both")
 
 
 @dataclass
@@ -91,6 +106,9 @@ def _cell(cfg: SweepConfig, rc: biped_run.BipedRunConfig, s: dict) -> dict:
         "apex_speed_error_max_m_per_s": s["apex_speed_error_max_m_per_s"],
         "com_tracking_rms_m": s["com_tracking_rms_m"],
         "max_friction_ratio": s["max_friction_ratio"],
+        "speed": rc.speed, "link_mass": rc.robot.link_mass, "controller": rc.strategy,
+        "max_apex_pitch_deg": float(pitch.max()) if pitch.size else None,
+        "rms_pitch_deg": s["rms_pitch_deg"],
     }  # fmt: skip
 
 
@@ -103,7 +121,8 @@ def run(config: SweepConfig = FULL, progress: Callable[[int], None] | None = Non
         "config": {"speeds_m_per_s": list(config.speeds),
                    "link_masses_kg": list(config.link_masses),
                    "apex_height_m": config.apex_height, "steps": config.steps,
-                   "settle": config.settle, "trunk_control": config.trunk_control},
+                   "settle": config.settle, "trunk_control": config.trunk_control,
+                   "controllers": list(config.strategies)},
         "cells": rows,
         "all_completed": all(not c["fell"] for c in rows),
     }  # fmt: skip
@@ -111,22 +130,58 @@ def run(config: SweepConfig = FULL, progress: Callable[[int], None] | None = Non
 
 
 def plot(result: Result):
-    """Postural deviation against speed, one line per link mass (as Fig. 4)."""
+    """Fig. 4 in the paper's form: deviation against speed, one panel per link mass, the
+    proposed controller solid blue and TSLIP-VPPC dashed orange (x: fell)."""
     import matplotlib.pyplot as plt
+
+    from runlab.viz.biped_plots import CONTROLLER_STYLE
 
     summary = result.summary
     cfg = summary["config"]
-    fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
-    for m in cfg["link_masses_kg"]:
-        cells = [c for c in summary["cells"] if c["link_mass_kg"] == m]
-        dev = [c["pitch_deviation_deg"] if not c["fell"] else np.nan for c in cells]
-        ax.plot([c["speed_m_per_s"] for c in cells], dev, "o-", label=f"m_l = {m:g} kg")
-        for c in cells:
-            if c["fell"]:
-                ax.plot(c["speed_m_per_s"], 0.0, "kx")
-    ax.set_xlabel("apex speed [m/s]")
-    ax.set_ylabel(f"max |pitch| at apex from stride {cfg['settle']} [deg]")
-    ctrl = "trunk control on" if cfg["trunk_control"] else "trunk control off"
-    ax.set_title(f"Postural deviation, apex {cfg['apex_height_m']:g} m, {ctrl} (x: fell)")
-    ax.legend(fontsize=8, ncol=2)
+    masses = cfg["link_masses_kg"]
+    ncol = min(3, len(masses))
+    nrow = -(-len(masses) // ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4 * ncol, 3.2 * nrow), squeeze=False,
+                             sharex=True, sharey=True, layout="constrained")  # fmt: skip
+    for ax, m in zip(axes.flat, masses, strict=False):
+        for name in cfg.get("controllers", ["momentum"]):
+            color, ls, label = CONTROLLER_STYLE[name]
+            cells = [c for c in summary["cells"]
+                     if c["link_mass_kg"] == m and c.get("controller", "momentum") == name]
+            dev = [np.nan if c["fell"] else c["pitch_deviation_deg"] for c in cells]
+            ax.plot([c["speed_m_per_s"] for c in cells], dev, ls, color=color, marker="o",
+                    label=label)  # fmt: skip
+            for c in cells:
+                if c["fell"]:
+                    ax.plot(c["speed_m_per_s"], 0.0, "x", color=color)
+        ax.set_title(f"m_l = {m:g} kg", fontsize=10)
+        ax.grid(alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("apex speed [m/s]")
+    for ax in axes[:, 0]:
+        ax.set_ylabel(f"max |pitch| from stride {cfg['settle']} [deg]")
+    for ax in list(axes.flat)[len(masses):]:
+        ax.set_visible(False)
+    axes[0, 0].legend(fontsize=8)
+    ctrl = "" if cfg["trunk_control"] else ", trunk control off"
+    fig.suptitle(f"Fig. 4: postural deviation, apex {cfg['apex_height_m']:g} m{ctrl} (x: fell)")
     return fig
+
+
+def table(summary: dict) -> str:
+    """A Markdown table of the deviation per (link mass, speed), a column per controller."""
+    cfg = summary["config"]
+    names = cfg.get("controllers", ["momentum"])
+    head = "| m_l [kg] | speed [m/s] | " + " | ".join(
+        f"{n} max / rms [deg]" for n in names) + " |"  # fmt: skip
+    lines = [head, "|" + " --- |" * (2 + len(names))]
+    for m in cfg["link_masses_kg"]:
+        for v in cfg["speeds_m_per_s"]:
+            row = [f"{m:g}", f"{v:g}"]
+            for n in names:
+                c = next(c for c in summary["cells"] if c["link_mass_kg"] == m
+                         and c["speed_m_per_s"] == v and c.get("controller", "momentum") == n)
+                row.append("fell" if c["fell"] else
+                           f"{c['max_apex_pitch_deg']:.3f} / {c['rms_pitch_deg']:.3f}")
+            lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines)
