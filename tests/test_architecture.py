@@ -65,8 +65,10 @@ def test_no_import_cycles():
 def _rank(name: str) -> int:
     parts = name.split(".")
     top = parts[1] if len(parts) > 1 else ""
+    # tslip sits on slip: it shares its integrator options, Hermite interpolant and (as the
+    # dead-beat's first guess) its dead-beat.
     ranks = {"errors": 0, "parameters": 0, "units": 0, "_jit": 0, "hybrid": 1, "slip": 2,
-             "biped": 3, "bid": 3, "experiments": 4, "sweep": 5, "viz": 5, "cli": 6}
+             "tslip": 3, "biped": 4, "bid": 4, "experiments": 5, "sweep": 6, "viz": 6, "cli": 7}
     return ranks.get(top, 0)
 
 
