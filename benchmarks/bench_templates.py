@@ -3,9 +3,9 @@
 The paper argues that TSLIP-VPPC's 4-D dead-beat (Eq. 15) costs "drastically" more than
 the SLIP's 2-D one (Eq. 5). Both templates are the ones embedded in runlab's biped
 (:meth:`runlab.slip.SlipParams.robot`, :func:`runlab.biped.tslip_vppc.biped_tslip_params`),
-on the same targets (the exact counts are printed): an apex at 0.72-0.9 m and 0.5-4 m/s, a target within
-+-2 cm and +-0.3 m/s (and, for TSLIP, a pitch error of up to +-2 deg and +-0.2 rad/s to
-correct to upright). Prints medians and return-map evaluations; asserts nothing.
+on the same targets (the exact counts are printed): an apex at 0.74-0.88 m and 0.5-4 m/s, a
+target within +-2 cm and +-0.3 m/s (and, for TSLIP, a pitch error of up to +-2 deg and
++-0.2 rad/s to correct to upright). Prints medians and return-map evaluations; asserts nothing.
 """
 
 from __future__ import annotations
@@ -73,7 +73,7 @@ def main() -> None:
         exact["tslip_warm"] += s.exact
     n = len(rows["slip"])
     med = {k: statistics.median(v) for k, v in rows.items()}
-    print(f"dead-beat on {n} reachable targets (median time, median return-map evaluations, "
+    print(f"dead-beat on {n} targets (median time, median return-map evaluations, "
           "exact):")  # fmt: skip
     for k, label in (("slip", "SLIP (Eq. 5, 2 unknowns)"), ("tslip", "TSLIP-VPPC (Eq. 15, 4)"),
                      ("tslip_warm", "TSLIP-VPPC, warm start")):  # fmt: skip
