@@ -11,9 +11,9 @@ When no start converges, a bounded least-squares search returns the closest comm
 
 Structural limits found (``tests/tslip/test_deadbeat.py``, README):
 
-- near zero speed the VPP must move far from the COM to correct a pitch error, so
-  ``vpp_distance`` grows like ``1 / speed^2`` and hopping in place with a pitch error
-  may have no one-step solution;
+- toward zero speed the VPP must move far from the COM to correct a pitch error
+  (``|vpp_distance|`` 0.10, 0.14, 0.24, 0.41 m for 0.05 rad at 4, 2, 1, 0.5 m/s), and below
+  about 0.25 m/s, or hopping in place, there is no one-step solution;
 - many exact solutions put the VPP below the COM (``vpp_distance < 0``). They are kept by
   default; ``vpp_above=True`` bounds ``vpp_distance >= 0``.
 """
