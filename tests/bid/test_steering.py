@@ -70,3 +70,11 @@ def test_integration_of_a_constant_command_is_linear_in_time():
     t = np.arange(n) * dt
     np.testing.assert_allclose(pos, np.stack([1.0 + 2.0 * t, 2.0 - 0.5 * t], axis=1), atol=1e-12)
     np.testing.assert_allclose(phi, 0.3 + 0.25 * t, atol=1e-12)
+
+
+def test_piecewise_sample_is_the_per_call_lookup():
+    joy = Piecewise((0.0, 0.5, 1.25), ((1.0, 0.0, 0.1), (-1.0, 0.5, 0.0), (0.0, 0.0, -0.2)))
+    t = np.concatenate([np.arange(0, 2, 1e-3), [-1.0, 0.5, 1.25, 1.2499999]])
+    vec = sample_joystick(joy, t)
+    ref = np.array([joy(float(ti)) for ti in t])
+    assert np.array_equal(vec, ref)

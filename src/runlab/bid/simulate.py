@@ -418,7 +418,9 @@ def simulate(
     nom, phi = integrate_joystick(cmd, dt, pos0[:2], heading0)
     fext = sample_force(external_force, t)
     ms = int(duration / p.T_s) + 2
-    rec = np.zeros((n + 1, R_SIZE))
+    # Column-major storage behind a (tick, column) view: the loop writes rec[k, c] and every
+    # time series below is a view of contiguous columns, not a copy (copies cost ~20% of a run).
+    rec = np.zeros((R_SIZE, n + 1)).T
     st = np.zeros((ms, S_SIZE))
     ap = np.zeros((ms + 2, 4))
     s = np.concatenate([pos0, vel0])
@@ -429,7 +431,7 @@ def simulate(
     wall = time.perf_counter() - t0
     kk = k + 1 if status == 0 else k  # samples recorded
     rec = rec[:kk]
-    col = lambda a, w: np.ascontiguousarray(rec[:, a : a + w])  # noqa: E731
+    col = lambda a, w: rec[:, a : a + w]  # noqa: E731
     stcol = lambda a, w: np.ascontiguousarray(st[:ns, a : a + w])  # noqa: E731
     stances = {
         "t_td": st[:ns, S_T_TD].copy(), "leg": st[:ns, S_LEG].astype(np.int8),

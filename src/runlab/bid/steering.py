@@ -45,6 +45,12 @@ class Piecewise:
         i = int(np.searchsorted(self.times, t, side="right")) - 1
         return self.commands[max(i, 0)]
 
+    def sample(self, t: np.ndarray) -> np.ndarray:
+        """The commands ``(N, 3)`` at the times ``t`` (N,), vectorised: the same values as
+        calling the profile at each time (a lookup, no arithmetic)."""
+        i = np.maximum(np.searchsorted(self.times, t, side="right") - 1, 0)
+        return np.asarray(self.commands, dtype=float)[i]
+
 
 def constant(xdot: float = 0.0, ydot: float = 0.0, yaw_rate: float = 0.0) -> Piecewise:
     """A joystick held at ``(xdot, ydot, yaw_rate)``."""
@@ -52,10 +58,17 @@ def constant(xdot: float = 0.0, ydot: float = 0.0, yaw_rate: float = 0.0) -> Pie
 
 
 def sample_joystick(joystick: JoystickProfile | None, t: np.ndarray) -> np.ndarray:
-    """Joystick commands ``(N, 3)`` at the control ticks ``t``; ``None`` means standing still."""
+    """Joystick commands ``(N, 3)`` at the control ticks ``t``; ``None`` means standing still.
+
+    A profile with a ``sample(t)`` method (:class:`Piecewise`) is sampled in one vectorised
+    call; any other callable once per tick.
+    """
     if joystick is None:
         return np.zeros((t.size, 3))
-    cmd = np.array([tuple(joystick(float(ti))) for ti in t], dtype=float)
+    if hasattr(joystick, "sample"):
+        cmd = np.asarray(joystick.sample(np.asarray(t, dtype=float)), dtype=float)
+    else:
+        cmd = np.array([tuple(joystick(float(ti))) for ti in t], dtype=float)
     if cmd.shape != (t.size, 3) or not np.all(np.isfinite(cmd)):
         raise InvalidParameter(
             "joystick", joystick, "a callable t -> finite (xdot, ydot, yaw rate)"
