@@ -160,3 +160,15 @@ def test_biped_sweep_both_controllers_cells(tmp_path, capsys):
             assert key in c
         assert c["speed"] == 1.0 and c["link_mass"] == 0.5 and c["steps_completed"] == 3
     assert (tmp_path / "biped_sweep.png").stat().st_size > 10_000
+
+
+def test_the_parser_imports_no_heavy_dependency():
+    """``runlab --help`` must start fast: building the parser imports none of numba, SciPy,
+    Pinocchio or matplotlib (the schemas come from light modules)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from runlab.cli import build_parser; build_parser(); "
+            "print([m for m in ('numba', 'scipy', 'pinocchio', 'matplotlib') if m in sys.modules])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

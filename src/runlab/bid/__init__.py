@@ -11,12 +11,22 @@ the dead-beat boundary conditions (Eqs. 8-20), focuses the leg forces on a point
 - :mod:`runlab.bid.simulate`: :func:`simulate`, the closed loop of the two.
 """
 
-from runlab.bid.controller import BIDCommand, BIDController
-from runlab.bid.horizontal import plan_horizontal
-from runlab.bid.params import BIDParams
-from runlab.bid.planner import Preview, plan_preview
-from runlab.bid.simulate import BIDRun, simulate
-from runlab.bid.vertical import InfeasiblePlan, plan_vertical
+
+from runlab._lazy import lazy_exports
+
+_EXPORTS = {
+    "BIDCommand": "runlab.bid.controller",
+    "BIDController": "runlab.bid.controller",
+    "plan_horizontal": "runlab.bid.horizontal",
+    "BIDParams": "runlab.bid.params",
+    "Preview": "runlab.bid.planner",
+    "plan_preview": "runlab.bid.planner",
+    "BIDRun": "runlab.bid.simulate",
+    "simulate": "runlab.bid.simulate",
+    "InfeasiblePlan": "runlab.bid.vertical",
+    "plan_vertical": "runlab.bid.vertical",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "BIDCommand",

@@ -8,13 +8,29 @@ impact, RK4, events on either backend); the planners (:mod:`~runlab.biped.planne
 :func:`run`, the closed loop.
 """
 
-from runlab.biped.controller import ControllerParams, SlipEmbeddingController
-from runlab.biped.dynamics import Backend, BipedDynamics
-from runlab.biped.model import PlanarBiped, standing_configuration
-from runlab.biped.params import BipedParams, cylinder_link_inertia
-from runlab.biped.planners import MomentumFootPlacement, SlipStridePlanner
-from runlab.biped.run import BipedRun, default_controller, initial_state, run
-from runlab.biped.simulate import BipedResult, SimOptions, simulate
+
+from runlab._lazy import lazy_exports
+
+_EXPORTS = {
+    "ControllerParams": "runlab.biped.controller_params",
+    "SlipEmbeddingController": "runlab.biped.controller",
+    "Backend": "runlab.biped.options",
+    "BipedDynamics": "runlab.biped.dynamics",
+    "PlanarBiped": "runlab.biped.model",
+    "standing_configuration": "runlab.biped.model",
+    "BipedParams": "runlab.biped.params",
+    "cylinder_link_inertia": "runlab.biped.params",
+    "MomentumFootPlacement": "runlab.biped.planners",
+    "SlipStridePlanner": "runlab.biped.planners",
+    "BipedRun": "runlab.biped.run",
+    "default_controller": "runlab.biped.run",
+    "initial_state": "runlab.biped.run",
+    "run": "runlab.biped.run",
+    "BipedResult": "runlab.biped.simulate",
+    "SimOptions": "runlab.biped.options",
+    "simulate": "runlab.biped.simulate",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "Backend",

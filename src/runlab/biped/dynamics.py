@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import types
-from enum import StrEnum
 
 import numpy as np
 
@@ -27,7 +26,7 @@ from runlab._jit import jit
 from runlab.biped import kernel
 from runlab.biped.kernel import all_terms, com_velocity, feet
 from runlab.biped.model import PlanarBiped, Terms
-from runlab.errors import InvalidParameter
+from runlab.biped.options import BACKENDS, Backend  # noqa: F401 (re-exported)
 from runlab.hybrid.events import bracket_update, trial_point
 
 FLIGHT = -1
@@ -38,24 +37,6 @@ EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1"
 """Names of the three event values of each mode (see :func:`events`)."""
 
 
-class Backend(StrEnum):
-    """Where the model terms come from."""
-
-    COMPILED = "compiled"
-    """The closed form of :mod:`runlab.biped.kernel`, compiled (default, fast)."""
-    PINOCCHIO = "pinocchio"
-    """:class:`~runlab.biped.model.PlanarBiped` (Pinocchio), the reference."""
-
-    @classmethod
-    def parse(cls, value: str | Backend, name: str = "dynamics") -> Backend:
-        """The backend named ``value``, else :class:`InvalidParameter` naming ``name``."""
-        try:
-            return cls(value)
-        except ValueError:
-            raise InvalidParameter(name, value, "'compiled' or 'pinocchio'") from None
-
-
-BACKENDS = tuple(b.value for b in Backend)
 
 
 @jit

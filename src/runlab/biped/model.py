@@ -26,13 +26,9 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from runlab.biped.coordinates import A1, A2, B1, B2, LEG_JOINTS, NQ, TH, X, Y  # noqa: F401
 from runlab.biped.params import BipedParams
 from runlab.errors import InvalidParameter
-
-NQ = 7
-# Indices into q.
-X, Y, TH, A1, B1, A2, B2 = range(7)
-LEG_JOINTS = ((A1, B1), (A2, B2))
 
 S = np.hstack([np.zeros((4, 3)), np.eye(4)])
 """Actuation selection matrix of Eq. (6): torques on ``a1, b1, a2, b2``."""

@@ -32,56 +32,13 @@ from typing import Any
 
 import numpy as np
 
-from runlab.biped.dynamics import BACKENDS, EVENTS, FLIGHT, BipedDynamics
+from runlab.biped.dynamics import EVENTS, FLIGHT, BipedDynamics
 from runlab.biped.model import LEG_JOINTS, NQ, TH, PlanarBiped, Y, check_state
+from runlab.biped.options import SimOptions
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.hybrid.failure import Failure, HasFailure
 from runlab.hybrid.protocols import Controller
-from runlab.parameters import bool_param, choice_param, int_param, param, validate
-from runlab.units import deg, rad
-
-
-@dataclass(frozen=True)
-class SimOptions:
-    """Options of the hybrid simulation.
-
-    Attributes
-    ----------
-    dt : float
-        Control period (zero-order hold) [s]; default 1 kHz.
-    substeps : int
-        RK4 steps per control period.
-    friction : float
-        Friction coefficient ``mu``; ``|lambda_x| / lambda_y > mu`` is a failure [-].
-    max_pitch : float
-        ``|th|`` beyond this is a failure [rad] (45 deg).
-    min_hip_height : float
-        Hip below this height is a failure [m].
-    leg_margin : float
-        ``a - b`` within this of 0 (extended) or pi (folded) is a failure [rad].
-    dynamics : str
-        ``"compiled"`` (default): the closed form of :mod:`runlab.biped.kernel`;
-        ``"pinocchio"``: the Pinocchio model, about 10 times slower, the same to rounding
-        (:class:`~runlab.biped.dynamics.Backend`).
-    update_on_event : bool
-        Recompute the torque at a touchdown or liftoff inside a tick (a contact-triggered
-        update, as from a foot switch) instead of holding the previous mode's torque to
-        the end of the tick. Holding it is the stricter zero-order hold, but a flight
-        torque held into stance can unload the foot right after the impact: with it off,
-        the Fig. 5 transient fails at stride 29 (``no_apex``, a bounce at 4 m/s).
-    """
-
-    dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)
-    substeps: int = int_param(1, lo=1, hi=100)
-    friction: float = param(1.0, unit="-", lo=0.0, lo_open=True)
-    max_pitch: float = param(rad(45.0), unit="rad", lo=0.0, hi=math.pi, lo_open=True)
-    min_hip_height: float = param(0.15, unit="m", lo=0.0)
-    leg_margin: float = param(0.03, unit="rad", lo=0.0, hi=0.5)
-    dynamics: str = choice_param("compiled", BACKENDS)
-    update_on_event: bool = bool_param(True)
-
-    def __post_init__(self) -> None:
-        validate(self)
+from runlab.units import deg
 
 
 @dataclass

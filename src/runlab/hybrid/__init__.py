@@ -6,9 +6,21 @@
   ``Plant`` interfaces.
 """
 
-from runlab.hybrid.events import bracket_update, illinois, trial_point
-from runlab.hybrid.failure import Failure, HasFailure
-from runlab.hybrid.protocols import Controller, Plant, StepPlanner, StridePlan
+
+from runlab._lazy import lazy_exports
+
+_EXPORTS = {
+    "bracket_update": "runlab.hybrid.events",
+    "illinois": "runlab.hybrid.events",
+    "trial_point": "runlab.hybrid.events",
+    "Failure": "runlab.hybrid.failure",
+    "HasFailure": "runlab.hybrid.failure",
+    "Controller": "runlab.hybrid.protocols",
+    "Plant": "runlab.hybrid.protocols",
+    "StepPlanner": "runlab.hybrid.protocols",
+    "StridePlan": "runlab.hybrid.protocols",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = ["Controller", "Failure", "HasFailure", "Plant", "StepPlanner", "StridePlan",
            "bracket_update", "illinois", "trial_point"]  # fmt: skip

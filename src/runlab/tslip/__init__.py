@@ -6,10 +6,23 @@ Conventions (pitch counter-clockwise positive, the paper's clockwise) are in
 :mod:`runlab.tslip.model`.
 """
 
-from runlab.errors import StepFailure
-from runlab.tslip.deadbeat import TslipDeadbeat, deadbeat_step
-from runlab.tslip.params import TslipApex, TslipParams, VppCommand, from_paper, to_paper
-from runlab.tslip.step import TslipStep, return_map, simulate_step
+
+from runlab._lazy import lazy_exports
+
+_EXPORTS = {
+    "StepFailure": "runlab.errors",
+    "TslipDeadbeat": "runlab.tslip.deadbeat",
+    "deadbeat_step": "runlab.tslip.deadbeat",
+    "TslipApex": "runlab.tslip.params",
+    "TslipParams": "runlab.tslip.params",
+    "VppCommand": "runlab.tslip.params",
+    "from_paper": "runlab.tslip.params",
+    "to_paper": "runlab.tslip.params",
+    "TslipStep": "runlab.tslip.step",
+    "return_map": "runlab.tslip.step",
+    "simulate_step": "runlab.tslip.step",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "StepFailure",

@@ -10,18 +10,23 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from runlab import biped
-from runlab.biped import BipedParams, BipedRun, ControllerParams, PlanarBiped, SimOptions
-from runlab.biped.model import TH
+from runlab.biped.controller_params import ControllerParams
+from runlab.biped.coordinates import TH
+from runlab.biped.options import SimOptions
+from runlab.biped.params import BipedParams
 from runlab.experiments.outputs import write_outputs
 from runlab.experiments.result import Result
 from runlab.parameters import choice_param, int_param, param, validate
 from runlab.slip.params import ApexState
 from runlab.slip.schedule import transient_fig5
 from runlab.units import deg, rad
+
+if TYPE_CHECKING:
+    from runlab.biped import BipedRun, PlanarBiped
 
 #: The two controllers that Figs. 4 and 5 compare.
 STRATEGIES = ("momentum", "tslip-vppc")
@@ -98,6 +103,9 @@ def run(config: BipedRunConfig = FULL,
         progress: Callable[[int], None] | None = None) -> BipedRunResult:  # fmt: skip
     """Simulate ``config.steps`` strides; a fall ends the run early (see the summary)."""
     import time
+
+    from runlab import biped
+    from runlab.biped import PlanarBiped
 
     start, targets = targets_for(config)
     robot = PlanarBiped(config.robot)

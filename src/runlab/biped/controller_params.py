@@ -1,0 +1,80 @@
+"""Gains and contact shaping of the task-space controller (:mod:`runlab.biped.controller`).
+
+Both controllers of Secer & Cinar's comparison (the momentum-based foot placement and
+TSLIP-VPPC) run the same embedding with these parameters.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from runlab.parameters import bool_param, param, tuple_param, validate
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """Gains and shaping of the task-space controller and the trunk PID.
+
+    Attributes
+    ----------
+    kp, kd : float
+        Task-space PD gains [1/s^2], [1/s] (natural frequency ``sqrt(kp)``).
+    clearance : float
+        Swing-foot ground clearance [m].
+    lift_time : float
+        Time to lift a foot to ``clearance`` after liftoff [s].
+    blend_time : float
+        Duration of the reference blends at switches [s].
+    land_speed : float
+        Downward foot speed at touchdown [m/s].
+    min_load : float
+        Smallest normal force commanded in the loading half of stance, as a fraction of
+        the body weight [-]. The SLIP's leg force is zero at touchdown, so an exact tracker
+        would command a zero normal force there and the unilateral contact could open on
+        any tracking error; the bound on the commanded COM acceleration,
+        ``ydd >= -g (1 - min_load)``, keeps the foot loaded. It is released at
+        mid-stance, so the robot lifts off with the SLIP.
+    command_friction : float
+        The stance COM acceleration command is clipped so that the ground force it implies,
+        ``lambda = m (r_COM'' + g)`` with the stance foot fixed, stays inside a friction cone
+        of this coefficient [-]. The SLIP's own force lies well inside (``cot`` of the
+        touchdown angle, 0.45 at 4 m/s); what the clip removes are tracking corrections
+        right after touchdown, when the normal force is still small. Keep it below the
+        simulated ``mu``; ``inf`` turns the clip off.
+    swing_reach : float
+        Largest horizontal offset of the swing foot from the COM in flight [m]. Where one
+        quintic to the touchdown target would swing the foot further ahead (above about
+        2.5 m/s), the path brakes, hovers and retracts instead
+        (:class:`~runlab.biped.trajectories.SwingPath`); otherwise the leg, and the
+        mirrored secondary, would reach full extension.
+    lift_accel : float
+        Upward foot acceleration commanded at liftoff [m/s^2]. A foot that leaves the
+        ground at rest with zero commanded acceleration can fall straight back under the
+        tracking feedback; a positive start makes the unilateral liftoff consistent.
+    trunk_control : bool
+        Apply the momentum-based foot placement (Sec. IV-B).
+    eigenvalues : tuple of float
+        Desired eigenvalues of the 3x3 apex-to-apex closed loop, each in (-1, 1).
+    dx_limit : float
+        Saturation of the foot-placement offset [m].
+    """
+
+    kp: float = param(2500.0, unit="1/s^2", lo=0.0)
+    kd: float = param(100.0, unit="1/s", lo=0.0)
+    clearance: float = param(0.08, unit="m", lo=0.0, hi=0.5)
+    lift_time: float = param(0.06, unit="s", lo=0.0, hi=1.0, lo_open=True)
+    blend_time: float = param(0.04, unit="s", lo=0.0, hi=1.0, lo_open=True)
+    land_speed: float = param(0.3, unit="m/s", lo=0.0, hi=5.0)
+    min_load: float = param(0.02, unit="-", lo=0.0, hi=0.5)
+    command_friction: float = param(0.8, unit="-", lo=0.0, lo_open=True)
+    swing_reach: float = param(0.45, unit="m", lo=0.0, hi=2.0, lo_open=True)
+    lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)
+    trunk_control: bool = bool_param(True, source="Sec. IV-B")
+    eigenvalues: tuple[float, float, float] = tuple_param(
+        (0.4, 0.45, 0.5), unit="-", length=3, lo=-1.0, hi=1.0, lo_open=True, hi_open=True,
+        doc="a stable apex-to-apex loop"
+    )
+    dx_limit: float = param(0.15, unit="m", lo=0.0, hi=0.5)
+
+    def __post_init__(self) -> None:
+        validate(self)
