@@ -48,6 +48,10 @@ from runlab.hybrid.protocols import StepPlanner, StridePlan
 
 Record = Callable[[str, Any], None]
 
+#: Which references are installed (the layout of :meth:`SlipEmbeddingController.program`).
+REF_FLIGHT = 0
+REF_STANCE = 1
+
 
 @dataclass
 class _Ref:
@@ -89,7 +93,8 @@ class SlipEmbeddingController:
         params: ControllerParams | None = None,
         dynamics: Backend | str = Backend.COMPILED,
     ) -> None:
-        self._terms = BipedDynamics(robot, dynamics).terms
+        self.backend = Backend.parse(dynamics)
+        self._terms = BipedDynamics(robot, self.backend).terms
         self.robot = robot
         self.planner = planner
         self.p = params or ControllerParams()
@@ -106,6 +111,7 @@ class SlipEmbeddingController:
         self._foot_y = None
         self._lift = None
         self._refs: list[_Ref] = []
+        self._ref_kind = REF_FLIGHT
         self._slip_cache: tuple = (None, None, None, None)  # (t, plan, td_shift, state)
 
     # ---------------------------------------------------------------- planning
@@ -231,6 +237,7 @@ class SlipEmbeddingController:
         self._fit_primary_foot(t, f, fv, np.zeros(2))
         sec = r.foot_position(q, lifted)
         self._lift = self._lift_trajectory(t, sec[1])
+        self._ref_kind = REF_FLIGHT
         self._install(t, q, v, self._flight_refs())
 
     # ---------------------------------------------------------------- interface
@@ -253,6 +260,7 @@ class SlipEmbeddingController:
             self._record("foot_error", float(self._stance_foot[0] - self._plan.foot_x))
             if self._apex_pending:  # touchdown before the apex tick: apply the apex update now
                 self._apex_update(t, q, v)
+            self._ref_kind = REF_STANCE
             self._install(t, q, v, self._stance_refs())
         elif event == "liftoff":
             cv = r.com_velocity(q, v)
@@ -280,6 +288,56 @@ class SlipEmbeddingController:
                 self._fit_primary_foot(t, p, vv, a)
             else:
                 self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
+
+    def program(self) -> tuple:
+        """The installed references as arrays, for the compiled tick
+        (:mod:`runlab.biped.compiled_loop`), which evaluates them with the same operations.
+
+        Returns ``(P, Qc, Qt, plan)``: scalars ``P`` (layout ``P_*`` of
+        :mod:`runlab.biped.compiled_loop`), quintic coefficients ``Qc`` (7, 6, 2) and their
+        time intervals ``Qt`` (7, 2) (slots: three swing-path segments, the foot height, the
+        lift, the two blends), and the plan's dense arrays ``plan`` (``(kind, args,
+        t_apex)``: 0 a SLIP stride, 1 a TSLIP stride).
+        """
+        from runlab.biped import program as cl
+
+        P = np.zeros(cl.P_SIZE)
+        Qc = np.zeros((7, 6, 2))
+        Qt = np.zeros((7, 2))
+        p = self.p
+        P[cl.P_KIND] = self._ref_kind
+        P[cl.P_PRIMARY] = self.primary
+        P[cl.P_G], P[cl.P_KP], P[cl.P_KD] = self.g, p.kp, p.kd
+        P[cl.P_MIN_LOAD], P[cl.P_FRICTION], P[cl.P_CLEAR] = (p.min_load, p.command_friction,
+                                                             p.clearance)  # fmt: skip
+        t0, c0, v0 = self._lo_state
+        P[cl.P_LO_T], P[cl.P_LO_C : cl.P_LO_C + 2], P[cl.P_LO_V : cl.P_LO_V + 2] = t0, c0, v0
+
+        def put(slot, quintic):
+            n = quintic.coeffs.shape[1]
+            Qc[slot, :, :n] = quintic.coeffs
+            Qt[slot] = quintic.t0, quintic.t1
+
+        if self._ref_kind == REF_FLIGHT:
+            segs = self._foot_x.segments
+            P[cl.P_NSEG] = len(segs)
+            for i, seg in enumerate(segs):
+                put(cl.Q_SWING + i, seg)
+            P[cl.P_FOOT_X_T1], P[cl.P_FOOT_X_TARGET] = self._foot_x.t1, self._foot_x_target
+            put(cl.Q_FOOT_Y, self._foot_y)
+            put(cl.Q_LIFT, self._lift)
+        else:
+            P[cl.P_FOOT : cl.P_FOOT + 2] = self._stance_foot
+        for i, ref in enumerate(self._refs):
+            put(cl.Q_BLEND + i, ref.blend._q)
+        plan = self._plan
+        P[cl.P_PLAN_T0], P[cl.P_TD_SHIFT] = plan.t0, self._td_shift
+        P[cl.P_LOAD_END] = 0.5 * (plan.t_touchdown + plan.t_liftoff)
+        P[cl.P_APEX_PENDING] = self._apex_pending
+        from runlab.tslip.step import TslipStep
+
+        kind = 1 if isinstance(plan.step, TslipStep) else 0
+        return P, Qc, Qt, (kind, plan.step._dense_args, plan.step.t_apex)
 
     def reference(self, t: float, mode: int) -> np.ndarray:
         """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""

@@ -117,7 +117,13 @@ def accel(q, v, tau, mode, tab):
 @jit
 def rk4(q, v, dt, tau, mode, tab):
     """One classical Runge-Kutta 4 step under a held torque."""
-    a1 = accel(q, v, tau, mode, tab)[0]
+    return rk4_from(q, v, dt, tau, mode, tab, accel(q, v, tau, mode, tab)[0])
+
+
+@jit
+def rk4_from(q, v, dt, tau, mode, tab, a1):
+    """:func:`rk4` with the first stage's acceleration ``a1`` already known (the same
+    numbers: a loop that has ``accel(q, v, tau, mode)`` at hand skips one evaluation)."""
     q2, v2 = q + 0.5 * dt * v, v + 0.5 * dt * a1
     a2 = accel(q2, v2, tau, mode, tab)[0]
     q3, v3 = q + 0.5 * dt * v2, v + 0.5 * dt * a2
@@ -192,7 +198,7 @@ def _python_twins() -> dict[str, types.FunctionType]:
     ``all_terms``, ``feet`` and ``com_velocity`` bound to the Pinocchio model and the
     functions of this module bound to their twins; the linear algebra stays compiled.
     """
-    names = ("accel", "rk4", "events", "locate", "impact")
+    names = ("accel", "rk4", "rk4_from", "events", "locate", "impact")
     env = dict(globals())
     env.update(all_terms=_pin_all_terms, feet=_pin_feet, com_velocity=_pin_com_velocity)
     for name in names:

@@ -34,6 +34,9 @@ class Backend(StrEnum):
 
 BACKENDS = tuple(b.value for b in Backend)
 
+#: The two loops of :func:`runlab.biped.simulate.simulate`.
+ENGINES = ("compiled", "python")
+
 
 @dataclass(frozen=True)
 class SimOptions:
@@ -63,6 +66,12 @@ class SimOptions:
         the end of the tick. Holding it is the stricter zero-order hold, but a flight
         torque held into stance can unload the foot right after the impact: with it off,
         the Fig. 5 transient fails at stride 29 (``no_apex``, a bounce at 4 m/s).
+    engine : str
+        ``"compiled"`` (default): runlab's controller, plant and events run in one compiled
+        loop between the controller's decisions (:mod:`runlab.biped.compiled_loop`), when
+        the controller is runlab's task-space controller and ``dynamics="compiled"``;
+        ``"python"``: the readable Python loop (any controller). Both give the same
+        numbers (tested).
     """
 
     dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)
@@ -73,6 +82,7 @@ class SimOptions:
     leg_margin: float = param(0.03, unit="rad", lo=0.0, hi=0.5)
     dynamics: str = choice_param("compiled", BACKENDS)
     update_on_event: bool = bool_param(True)
+    engine: str = choice_param("compiled", ENGINES)
 
     def __post_init__(self) -> None:
         validate(self)

@@ -103,6 +103,31 @@ class BipedResult(HasFailure):
         return np.array([np.linalg.norm(c - r) for c, r in pairs])
 
 
+def checked_torque(controller: Controller, t: float, q: np.ndarray, v: np.ndarray, mode: int,
+                   fail: Callable[[str, str, float], None]) -> np.ndarray | None:  # fmt: skip
+    """The controller's torques (4,) at ``t``, or None after calling ``fail`` on a controller
+    failure or on torques that are not four finite numbers."""
+    try:
+        tq = np.asarray(controller.control(t, q, v, mode), dtype=float)
+    except StepFailure as err:
+        fail(err.reason, str(err), t)
+        return None
+    if tq.shape != (4,) or not math.isfinite(float(tq.sum())):
+        fail("non_finite_state", f"controller returned torques {tq}", t)
+        return None
+    return tq
+
+
+def _compiled_engine(controller: Controller, opt: SimOptions) -> bool:
+    """Whether the compiled loop runs this simulation (:mod:`runlab.biped.compiled_loop`):
+    ``engine="compiled"``, runlab's task-space controller, and the compiled backend for both
+    the plant and the controller's model."""
+    from runlab.biped.controller import SlipEmbeddingController
+
+    return (opt.engine == "compiled" and type(controller) is SlipEmbeddingController
+            and opt.dynamics == "compiled" and controller.backend == "compiled")  # fmt: skip
+
+
 def simulate(
     robot: PlanarBiped,
     controller: Controller,
@@ -182,13 +207,8 @@ def simulate(
             fail(err.reason, str(err), tt)
 
     def torque(tt: float):
-        try:
-            tq = np.asarray(controller.control(tt, q, v, mode), dtype=float)
-        except StepFailure as err:
-            fail(err.reason, str(err), tt)
-            return None
-        if tq.shape != (4,) or not math.isfinite(float(tq.sum())):
-            fail("non_finite_state", f"controller returned torques {tq}", tt)
+        tq = checked_torque(controller, tt, q, v, mode, fail)
+        if tq is None:
             return None
         c_t.append(tt)
         c_mode.append(mode)
@@ -196,6 +216,19 @@ def simulate(
         c_ref.append(reference(tt, mode) if reference is not None else no_ref)
         return tq
 
+    if _compiled_engine(controller, opt):
+        from runlab.biped.compiled_loop import simulate_compiled
+
+        t, q, v, mode, n = simulate_compiled(robot, controller, q, v, t_end, opt, stop, progress,
+                                             res, (T, Q, V, TAU, F, MODE), fail, record,
+                                             event, checked_torque)  # fmt: skip
+        if n < n_max:  # the final state
+            T[n], Q[n], V[n], MODE[n] = t, q, v, mode
+            n += 1
+        res.t, res.q, res.v = T[:n].copy(), Q[:n].copy(), V[:n].copy()
+        res.tau, res.force, res.mode = TAU[:n].copy(), F[:n].copy(), MODE[:n].copy()
+        res.wall_time_s = time.perf_counter() - wall0
+        return res
     try:
         controller.start(t, q, v, record)
     except StepFailure as err:
