@@ -1,8 +1,13 @@
 """Biped speed figures: closed-loop real-time factor at 1 kHz and where the time goes.
 
 Run with ``.venv/bin/python benchmarks/bench_biped.py``. Prints medians; asserts nothing.
-The compiled backend (the default) is measured side by side with the Pinocchio backend,
-in the same process, on the same run (2 m/s, apex 0.8 m, 6 strides).
+
+- The real-time factor of ``runlab.biped.run`` on 2 m/s, apex 0.8 m, 20 strides: the
+  compiled loop (``SimOptions(engine="compiled")``, the default) side by side with the
+  Python loop (``engine="python"``) in the same process, median of 5 each; and the Python
+  loop on the Pinocchio backend once.
+- The compiled tick broken down: the control call, one RK4 step, the event functions.
+- Per-call costs of the model on both backends.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ import time
 
 import numpy as np
 
+from runlab import biped
 from runlab.biped import BipedDynamics, PlanarBiped, SimOptions, default_controller, initial_state
 from runlab.biped.dynamics import FLIGHT
 from runlab.biped.simulate import simulate
@@ -68,20 +74,97 @@ def breakdown(robot: PlanarBiped) -> dict[str, float]:
     }
 
 
+def real_time_factor(robot: PlanarBiped, engine: str, dynamics: str = "compiled",
+                     reps: int = 5) -> tuple[float, float]:
+    """Median real-time factor of ``biped.run`` (20 strides at 2 m/s) and us per tick."""
+    rtf, tick = [], []
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        r = biped.run(robot, [APEX] * 20, options=SimOptions(engine=engine, dynamics=dynamics))
+        wall = time.perf_counter() - t0
+        assert not r.fell, r.failure
+        rtf.append(r.sim.sim_time_s / wall)
+        tick.append(wall / len(r.sim.t) * 1e6)
+    return statistics.median(rtf), statistics.median(tick)
+
+
+def tick_breakdown(robot: PlanarBiped) -> None:
+    """Median cost of the compiled tick's parts at a flight and a stance state of a run."""
+    from numba import njit
+
+    from runlab.biped import compiled_loop as cl
+    from runlab.biped import kernel
+    from runlab.biped.dynamics import rk4_from, solve
+
+    @njit
+    def control_part(n, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab):
+        s = 0.0
+        for _ in range(n):
+            terms = kernel.all_terms(q, v, tab)
+            s += cl.control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms)[0][0]
+        return s
+
+    @njit
+    def step_part(n, q, v, tau, mode, tab):
+        s = 0.0
+        for _ in range(n):
+            terms = kernel.all_terms(q, v, tab)
+            a = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])[0]
+            s += rk4_from(q, v, 1e-3, tau, mode, tab, a)[0][0]
+        return s
+
+    @njit
+    def event_part(n, q, v, tau, mode, tab):
+        s = 0.0
+        for _ in range(n):
+            f = kernel.feet(q, tab)
+            if mode < 0:
+                s += cl._flight_events(f, q, v, tab)[2]
+            else:
+                t1 = kernel.all_terms(q, v, tab)
+                lam = solve(t1[0], t1[1], tau, mode, t1[7], t1[8])[1]
+                s += cl._stance_events(f, lam, mode)[0]
+        return s
+
+    tab = kernel.tables(robot.params)
+    res, _ = closed_loop(robot, "compiled")
+    for label, sel in (("flight", res.mode < 0), ("stance", res.mode >= 0)):
+        j = int(np.flatnonzero(sel)[40])
+        q, v, tau, mode, t = res.q[j], res.v[j], res.tau[j], int(res.mode[j]), float(res.t[j])
+        ctl = default_controller(robot, [APEX] * 20)
+        simulate(robot, ctl, *initial_state(robot, APEX), t + 1e-9)
+        P, Qc, Qt, (kind, args, t_apex) = ctl.program()
+        sa, ta = (args, cl._DUMMY_TSLIP) if kind == 0 else (cl._DUMMY_SLIP, args)
+        cost = []
+        for fn, extra in ((control_part, (P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab)),
+                          (step_part, (q, v, tau, mode, tab)),
+                          (event_part, (q, v, tau, mode, tab))):  # fmt: skip
+            fn(10, *extra)
+            t0 = time.perf_counter()
+            fn(20000, *extra)
+            cost.append((time.perf_counter() - t0) / 20000 * 1e6)
+        print(f"compiled tick, {label}: control {cost[0]:5.1f} us (model terms, references, "
+              f"task law, solve), RK4 step {cost[1]:5.1f} us (with its first acceleration), "
+              f"events {cost[2]:5.1f} us")  # fmt: skip
+
+
 def main() -> None:
     robot = PlanarBiped()
     closed_loop(robot, "compiled")  # compile and warm up
-    print("# Biped benchmark: 2 m/s, apex 0.8 m, 1 kHz zero-order hold, RK4, one core")
-    rtf = {}
-    for dyn in ("compiled", "pinocchio"):
-        res, _ = closed_loop(robot, dyn)
-        rtf[dyn] = res.sim_time_s / res.wall_time_s
-        per_tick = res.wall_time_s / max(1, len(res.t)) * 1e6
-        print(f"closed loop, {dyn:9s}: {res.sim_time_s:.2f} s simulated in "
-              f"{res.wall_time_s:.2f} s wall, real-time factor {rtf[dyn]:5.2f} "
-              f"({per_tick:.0f} us per tick)")  # fmt: skip
-    print(f"compiled / pinocchio speed-up: {rtf['compiled'] / rtf['pinocchio']:.1f}x "
-          f"(goal: real-time factor >= 5)")  # fmt: skip
+    biped.run(robot, [APEX] * 2)
+    print("# Biped benchmark: 2 m/s, apex 0.8 m, 20 strides, 1 kHz zero-order hold, RK4, "
+          "one core")  # fmt: skip
+    fast, fast_tick = real_time_factor(robot, "compiled")
+    slow, slow_tick = real_time_factor(robot, "python")
+    pin, pin_tick = real_time_factor(robot, "python", "pinocchio", reps=1)
+    print(f"compiled loop (default):       real-time factor {fast:6.1f} ({fast_tick:5.1f} us "
+          "per tick, median of 5; goal >= 50)")  # fmt: skip
+    print(f"Python loop, compiled model:   real-time factor {slow:6.1f} ({slow_tick:5.1f} us "
+          "per tick, median of 5)")  # fmt: skip
+    print(f"Python loop, Pinocchio model:  real-time factor {pin:6.1f} ({pin_tick:5.1f} us "
+          "per tick, one run)")  # fmt: skip
+    print(f"compiled / Python loop: {fast / slow:.1f}x (goal >= 5x)")
+    tick_breakdown(robot)
 
     res, ctrl = closed_loop(robot, "compiled")
     j = int(np.flatnonzero(res.mode >= 0)[5])
