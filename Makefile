@@ -11,12 +11,16 @@ $(PY):
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --upgrade pip >/dev/null
 
+# Installing ends with `runlab warmup`: numba compiles every kernel once into the cache
+# next to the sources, which `make run` and `make test` then share.
 $(VENV)/.installed: pyproject.toml | $(PY)
 	$(PY) -m pip install -e .
+	$(VENV)/bin/runlab warmup
 	touch $@
 
 $(VENV)/.installed-dev: pyproject.toml | $(PY)
 	$(PY) -m pip install -e '.[dev]'
+	$(VENV)/bin/runlab warmup
 	touch $@ $(VENV)/.installed
 
 run: $(VENV)/.installed

@@ -22,6 +22,15 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     return 0 if ok else 1
 
 
+def _cmd_warmup(args: argparse.Namespace) -> int:
+    from runlab.warmup import warm
+
+    print("runlab: compiling the kernels (cached for later runs)")
+    total = warm(say=print)
+    print(f"runlab: warm in {total:.1f} s")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``runlab`` argument parser."""
     ap = Parser(prog="runlab", description="runlab: model-based control of robotic running.")
@@ -29,6 +38,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo = sub.add_parser("demo", help="the main job of 'make run': figures and summaries")
     demo.add_argument("--out", default="results", help="output folder [default: results]")
     demo.set_defaults(func=_cmd_demo)
+    warmup = sub.add_parser("warmup", help="compile every kernel once (make does it after "
+                            "installing), so later runs start in seconds")  # fmt: skip
+    warmup.set_defaults(func=_cmd_warmup)
     biped.add_commands(sub)
     bid.add_commands(sub)
     slip.add_commands(sub)

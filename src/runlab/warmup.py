@@ -1,0 +1,67 @@
+"""Compile every numba kernel once, so that later runs start in seconds.
+
+numba compiles a kernel on its first call and caches it next to the sources; the first
+biped run of a fresh install spends most of its time there (about 40 s on a 2-core
+machine). :func:`warm` runs one tiny case of each compiled path: the SLIP map and
+dead-beat, the TSLIP-VPPC map and dead-beat, the biped's compiled loop under both
+controllers, and a BID run. ``make`` calls it (``runlab warmup``) right after installing,
+so ``make run`` and ``make test`` share the cache.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+
+def _slip() -> None:
+    from runlab.slip import ApexState, SlipParams, deadbeat_step, simulate_step
+
+    p = SlipParams.robot()
+    cmd = deadbeat_step(p, ApexState(0.8, 2.0), ApexState(0.8, 2.0))
+    simulate_step(p, ApexState(0.8, 2.0), cmd.damping, cmd.touchdown_angle).com_state(0.1)
+
+
+def _tslip() -> None:
+    from runlab.tslip import TslipApex, TslipParams, deadbeat_step, simulate_step
+
+    p = TslipParams()
+    sol = deadbeat_step(p, TslipApex(0.8, 2.0, 0.01, 0.0), TslipApex(0.8, 2.0, 0.0, 0.0))
+    simulate_step(p, TslipApex(0.8, 2.0, 0.01, 0.0), sol).com_state_at(0.1)
+
+
+def _biped() -> None:
+    from runlab import biped
+    from runlab.biped.tslip_vppc import tslip_vppc_controller
+    from runlab.slip import ApexState
+
+    robot = biped.PlanarBiped(biped.BipedParams())
+    targets = [ApexState(0.8, 1.0)] * 2
+    biped.run(robot, targets)
+    biped.run(robot, targets, controller=tslip_vppc_controller(robot, targets))
+
+
+def _bid() -> None:
+    from runlab.bid import BIDParams, simulate
+    from runlab.bid.steering import constant
+
+    simulate(BIDParams(), duration=0.6, joystick=constant(1.0))
+
+
+STEPS: tuple[tuple[str, Callable[[], None]], ...] = (
+    ("SLIP map and dead-beat", _slip),
+    ("TSLIP-VPPC map and dead-beat", _tslip),
+    ("biped compiled loop, both controllers", _biped),
+    ("BID closed loop", _bid),
+)
+
+
+def warm(say: Callable[[str], None] | None = None) -> float:
+    """Compile (or load from the cache) every kernel; returns the seconds it took."""
+    t0 = time.perf_counter()
+    for name, step in STEPS:
+        t1 = time.perf_counter()
+        step()
+        if say is not None:
+            say(f"  {name}: {time.perf_counter() - t1:.1f} s")
+    return time.perf_counter() - t0
