@@ -172,3 +172,10 @@ def test_the_parser_imports_no_heavy_dependency():
             "print([m for m in ('numba', 'scipy', 'pinocchio', 'matplotlib') if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_warmup_compiles_every_path(capsys):
+    assert main(["warmup"]) == 0
+    out = capsys.readouterr().out
+    for step in ("SLIP", "TSLIP-VPPC", "biped compiled loop", "BID"):
+        assert step in out
