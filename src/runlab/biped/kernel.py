@@ -55,10 +55,26 @@ def tables(params: BipedParams) -> tuple:
 
 
 @jit
+def _dmul(D, x):
+    """``D @ x`` for the absolute-angle map ``D`` without a BLAS call.
+
+    Each row of ``D`` has one or two unit entries, so every product is exact and each
+    entry is at most one rounded addition: any summation order (BLAS's included) gives the
+    same bits, and a loop saves the call's overhead in this hot path.
+    """
+    out = np.zeros(D.shape[0])
+    for j in range(D.shape[0]):
+        for k in range(D.shape[1]):
+            if D[j, k] != 0.0:
+                out[j] += D[j, k] * x[k]
+    return out
+
+
+@jit
 def _angles(q, v, D):
-    phi = D @ q
+    phi = _dmul(D, q)
     phi[0] += 0.5 * math.pi
-    return np.cos(phi), np.sin(phi), D @ v
+    return np.cos(phi), np.sin(phi), _dmul(D, v)
 
 
 @jit
@@ -139,7 +155,7 @@ def all_terms(q, v, tab):
 def feet(q, tab):
     """Positions of both feet [m], shape (2, 2)."""
     Cfoot, D = tab[4], tab[5]
-    phi = D @ q
+    phi = _dmul(D, q)
     phi[0] += 0.5 * math.pi
     cs, sn = np.cos(phi), np.sin(phi)
     out = np.empty((2, 2))
@@ -155,9 +171,9 @@ def feet(q, tab):
 def com_velocity(q, v, tab):
     """Whole-body COM velocity [m/s], shape (2,), without the rest of :func:`all_terms`."""
     mass, C, D = tab[0], tab[2], tab[5]
-    phi = D @ q
+    phi = _dmul(D, q)
     phi[0] += 0.5 * math.pi
-    dphi = D @ v
+    dphi = _dmul(D, v)
     out = np.zeros(2)
     mt = 0.0
     for b in range(mass.size):
