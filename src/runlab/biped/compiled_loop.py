@@ -54,7 +54,6 @@ from runlab.biped.program import (  # noqa: F401 (the layout, re-exported)
     Q_LIFT,
     Q_SWING,
 )  # fmt: skip
-from runlab.biped.trajectories import _eval
 from runlab.errors import StepFailure
 from runlab.slip import _dense as slip_dense
 from runlab.tslip import _dense as tslip_dense
@@ -99,50 +98,39 @@ F_FRICTION = 7
 
 
 @jit
-def _quintic(Qc, Qt, slot, n, t):
-    return _eval(Qc[slot][:, :n], Qt[slot, 0], Qt[slot, 1], t)
+def _q(Qc, Qt, slot, j, t):
+    """Column ``j`` of quintic ``slot`` at ``t``: ``(p, v, a)``, the operations of
+    :func:`runlab.biped.trajectories._eval` (held at the end values after ``t1``)."""
+    c = Qc[slot]
+    c0, c1, c2, c3, c4, c5 = c[0, j], c[1, j], c[2, j], c[3, j], c[4, j], c[5, j]
+    t0, t1 = Qt[slot, 0], Qt[slot, 1]
+    held = t >= t1
+    s = t1 - t0 if held else max(t - t0, 0.0)
+    p = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+    if held:
+        return p, 0.0, 0.0
+    v = c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))
+    a = 2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))
+    return p, v, a
 
 
 @jit
 def _ballistic(P, t):
-    """As :func:`runlab.biped.planners.ballistic` (same operations)."""
+    """As :func:`runlab.biped.planners.ballistic` (same operations), as six floats."""
     g = P[P_G]
     s = t - P[P_LO_T]
-    p = np.empty(2)
-    vv = np.empty(2)
-    a = np.empty(2)
-    p[0] = P[P_LO_C] + P[P_LO_V] * s + 0.0
-    p[1] = P[P_LO_C + 1] + P[P_LO_V + 1] * s + -0.5 * g * s * s
-    vv[0] = P[P_LO_V] + 0.0
-    vv[1] = P[P_LO_V + 1] + -g * s
-    a[0] = 0.0
-    a[1] = -g
-    return p, vv, a
+    px = P[P_LO_C] + P[P_LO_V] * s + 0.0
+    py = P[P_LO_C + 1] + P[P_LO_V + 1] * s + -0.5 * g * s * s
+    return px, py, P[P_LO_V] + 0.0, P[P_LO_V + 1] + -g * s, 0.0, -g
 
 
 @jit
-def _swing(P, Qc, Qt, t):
+def _swing_x(P, Qc, Qt, t):
     nseg = int(P[P_NSEG])
     for i in range(nseg - 1):
         if t < Qt[Q_SWING + i, 1]:
-            return _quintic(Qc, Qt, Q_SWING + i, 1, t)
-    return _quintic(Qc, Qt, Q_SWING + nseg - 1, 1, t)
-
-
-@jit
-def _primary_foot(P, Qc, Qt, t):
-    py, vy, ay = _quintic(Qc, Qt, Q_FOOT_Y, 1, t)
-    f = np.empty(2)
-    fv = np.empty(2)
-    fa = np.empty(2)
-    if t >= P[P_FOOT_X_T1]:
-        f[0], fv[0], fa[0] = P[P_FOOT_X_TARGET], 0.0, 0.0
-    else:
-        u, du, ddu = _swing(P, Qc, Qt, t)
-        c, cv, ca = _ballistic(P, t)
-        f[0], fv[0], fa[0] = c[0] + u[0], cv[0] + du[0], ca[0] + ddu[0]
-    f[1], fv[1], fa[1] = py[0], vy[0], ay[0]
-    return f, fv, fa
+            return _q(Qc, Qt, Q_SWING + i, 0, t)
+    return _q(Qc, Qt, Q_SWING + nseg - 1, 0, t)
 
 
 @jit
@@ -160,43 +148,38 @@ def _plan_com(P, kind, sa, ta, t_apex, t):
 @jit
 def _refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
     """The two task references ``(ref, ref_v, ref_a)`` (4,) with their blends, and the COM
-    position of their base path."""
+    position of their base path; elementwise the operations of the Python controller."""
     ref = np.empty(4)
     ref_v = np.empty(4)
     ref_a = np.empty(4)
-    if P[P_KIND] == 0:  # flight
-        c, cv, ca = _ballistic(P, t)
-        f, fv, fa = _primary_foot(P, Qc, Qt, t)
-        w, wv, wa = c - f, cv - fv, ca - fa
-        h, hv, ha = _quintic(Qc, Qt, Q_LIFT, 1, t)
-        r1 = (w, wv, wa)
-        s0 = np.empty(2)
-        s1 = np.empty(2)
-        s2 = np.empty(2)
-        s0[0], s0[1] = -w[0], c[1] - h[0]
-        s1[0], s1[1] = -wv[0], cv[1] - hv[0]
-        s2[0], s2[1] = -wa[0], ca[1] - ha[0]
-        r2 = (s0, s1, s2)
-    else:
+    base = np.empty(2)
+    if P[P_KIND] == 0:  # flight: ballistic COM, primary foot, lifted secondary foot
+        cx, cy, cvx, cvy, cax, cay = _ballistic(P, t)
+        py, vy, ay = _q(Qc, Qt, Q_FOOT_Y, 0, t)
+        if t >= P[P_FOOT_X_T1]:
+            fx, fvx, fax = P[P_FOOT_X_TARGET], 0.0, 0.0
+        else:
+            u, du, ddu = _swing_x(P, Qc, Qt, t)
+            fx, fvx, fax = cx + u, cvx + du, cax + ddu
+        wx, wy, wvx, wvy, wax, way = cx - fx, cy - py, cvx - fvx, cvy - vy, cax - fax, cay - ay
+        h, hv, ha = _q(Qc, Qt, Q_LIFT, 0, t)
+        r = (wx, wy, -wx, cy - h)
+        rv = (wvx, wvy, -wvx, cvy - hv)
+        ra = (wax, way, -wax, cay - ha)
+        base[0], base[1] = cx, cy
+    else:  # stance: the plan's COM over the stance foot, mirrored secondary
         c, cv, ca = _plan_com(P, kind, sa, ta, t_apex, t)
-        foot = P[P_FOOT : P_FOOT + 2]
-        r1 = (c - foot, cv, ca)
-        s0 = np.empty(2)
-        s1 = np.empty(2)
-        s2 = np.empty(2)
-        s0[0], s0[1] = -(c[0] - foot[0]), c[1] - P[P_CLEAR]
-        s1[0], s1[1] = -cv[0], cv[1]
-        s2[0], s2[1] = -ca[0], ca[1]
-        r2 = (s0, s1, s2)
-    for i in range(2):
-        p, vv, a = r1 if i == 0 else r2
-        bp, bv, ba = _quintic(Qc, Qt, Q_BLEND + i, 2, t)
-        p2, v2, a2 = p + bp, vv + bv, a + ba
-        for j in range(2):
-            ref[2 * i + j] = p2[j]
-            ref_v[2 * i + j] = v2[j]
-            ref_a[2 * i + j] = a2[j]
-    return ref, ref_v, ref_a, c
+        footx, footy = P[P_FOOT], P[P_FOOT + 1]
+        r = (c[0] - footx, c[1] - footy, -(c[0] - footx), c[1] - P[P_CLEAR])
+        rv = (cv[0], cv[1], -cv[0], cv[1])
+        ra = (ca[0], ca[1], -ca[0], ca[1])
+        base[0], base[1] = c[0], c[1]
+    for i in range(4):
+        bp, bv, ba = _q(Qc, Qt, Q_BLEND + i // 2, i % 2, t)
+        ref[i] = r[i] + bp
+        ref_v[i] = rv[i] + bv
+        ref_a[i] = ra[i] + ba
+    return ref, ref_v, ref_a, base
 
 
 @jit
@@ -234,7 +217,9 @@ def control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms):
 def _reference(P, kind, sa, ta, t_apex, t, mode):
     if mode != FLIGHT:
         return _plan_com(P, kind, sa, ta, t_apex, t)[0]
-    return _ballistic(P, t)[0]
+    out = np.empty(2)
+    out[0], out[1] = _ballistic(P, t)[0:2]
+    return out
 
 
 @jit
