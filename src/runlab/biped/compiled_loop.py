@@ -138,11 +138,13 @@ def _plan_com(P, kind, sa, ta, t_apex, t):
     """The plan's COM ``(pos, vel, acc)`` at world time ``t`` (re-anchored at touchdown)."""
     pt = t - P[P_PLAN_T0] - P[P_TD_SHIFT]
     pt = min(max(pt, 0.0), t_apex)
-    if kind == 0:
-        return slip_dense.com_state_at(pt, sa[0], sa[1], sa[2], sa[3], sa[4], sa[5], sa[6])
+    if kind == 0:  # the floats of slip._dense.com_state_at
+        x, y, vx, vy, ax, ay = slip_dense._state(pt, sa[0], sa[1], sa[2], sa[3], sa[4], sa[5],
+                                                 sa[6])  # fmt: skip
+        return x, y, vx, vy, ax, ay
     out = np.empty(9)
     tslip_dense.state_at(pt, ta[0], ta[1], ta[2], ta[3], ta[4], ta[5], ta[6], out)
-    return out[0:2].copy(), out[3:5].copy(), out[6:8].copy()
+    return out[0], out[1], out[3], out[4], out[6], out[7]
 
 
 @jit
@@ -168,12 +170,12 @@ def _refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
         ra = (wax, way, -wax, cay - ha)
         base[0], base[1] = cx, cy
     else:  # stance: the plan's COM over the stance foot, mirrored secondary
-        c, cv, ca = _plan_com(P, kind, sa, ta, t_apex, t)
+        cx, cy, cvx, cvy, cax, cay = _plan_com(P, kind, sa, ta, t_apex, t)
         footx, footy = P[P_FOOT], P[P_FOOT + 1]
-        r = (c[0] - footx, c[1] - footy, -(c[0] - footx), c[1] - P[P_CLEAR])
-        rv = (cv[0], cv[1], -cv[0], cv[1])
-        ra = (ca[0], ca[1], -ca[0], ca[1])
-        base[0], base[1] = c[0], c[1]
+        r = (cx - footx, cy - footy, -(cx - footx), cy - P[P_CLEAR])
+        rv = (cvx, cvy, -cvx, cvy)
+        ra = (cax, cay, -cax, cay)
+        base[0], base[1] = cx, cy
     for i in range(4):
         bp, bv, ba = _q(Qc, Qt, Q_BLEND + i // 2, i % 2, t)
         ref[i] = r[i] + bp
@@ -194,16 +196,18 @@ def control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms):
     w = np.empty(4)
     for i in range(2):
         leg = prim if i == 0 else 1 - prim
-        Jw[2 * i : 2 * i + 2] = Jcom - Jfeet[leg]
-        dd = dJcom_v - dJfeet_v[leg]
-        ww = com - feet[leg]
         for j in range(2):
-            dJw_v[2 * i + j] = dd[j]
-            w[2 * i + j] = ww[j]
+            for k in range(NQ):
+                Jw[2 * i + j, k] = Jcom[j, k] - Jfeet[leg, j, k]
+            dJw_v[2 * i + j] = dJcom_v[j] - dJfeet_v[leg, j]
+            w[2 * i + j] = com[j] - feet[leg, j]
     wd = Jw @ v
     A, b = osc_affine(M, h, Jw, dJw_v, Jfeet, dJfeet_v, mode)
     ref, ref_v, ref_a, base = _refs(P, Qc, Qt, kind, sa, ta, t_apex, t)
-    wdd = ref_a + P[P_KD] * (ref_v - wd) + P[P_KP] * (ref - w)
+    kd, kp = P[P_KD], P[P_KP]
+    wdd = np.empty(4)
+    for i in range(4):
+        wdd[i] = ref_a[i] + kd * (ref_v[i] - wd[i]) + kp * (ref[i] - w[i])
     if mode != FLIGHT:
         g = P[P_G]
         if t - P[P_PLAN_T0] - P[P_TD_SHIFT] < P[P_LOAD_END]:
@@ -215,10 +219,11 @@ def control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms):
 
 @jit
 def _reference(P, kind, sa, ta, t_apex, t, mode):
-    if mode != FLIGHT:
-        return _plan_com(P, kind, sa, ta, t_apex, t)[0]
     out = np.empty(2)
-    out[0], out[1] = _ballistic(P, t)[0:2]
+    if mode != FLIGHT:
+        out[0], out[1] = _plan_com(P, kind, sa, ta, t_apex, t)[0:2]
+    else:
+        out[0], out[1] = _ballistic(P, t)[0:2]
     return out
 
 
