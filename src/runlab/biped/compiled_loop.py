@@ -498,14 +498,14 @@ def _failure_message(code: int, info: np.ndarray, opt) -> tuple[str, str]:
 
 def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None,
                       progress: Callable | None, res, arrays, fail: Callable,
-                      record: Callable, event: Callable, checked_torque: Callable):  # fmt: skip
+                      record: Callable, event: Callable):  # fmt: skip
     """Run the closed loop compiled, for :func:`runlab.biped.simulate.simulate`.
 
     ``controller`` is a :class:`SlipEmbeddingController` on the compiled backend; ``res``
     the :class:`~runlab.biped.simulate.BipedResult` being built, ``arrays`` its preallocated
     time series, ``q``, ``v`` the state (advanced in place), and ``fail``, ``record``,
-    ``event``, ``checked_torque`` the simulator's own hooks (a failure, a controller record,
-    an event with its ``notify``, a checked call of the Python controller). Returns
+    ``event`` the simulator's own hooks (a failure, a controller record, an event with its
+    ``notify``). Returns
     ``(t, q, v, mode, n)`` at the end.
     """
     plant = BipedDynamics(robot, "compiled")
@@ -521,18 +521,6 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
     tau = np.zeros(4)
     weight = robot.total_mass * robot.params.gravity
     limits = np.array([opt.max_pitch, opt.min_hip_height, opt.leg_margin, opt.friction, weight])
-
-    def python_control(tt: float, mode: int) -> bool:
-        tq = checked_torque(controller, tt, q, v, mode, fail)
-        if tq is None:
-            return False
-        tau[:] = tq
-        nc = int(S[S_NC])
-        rec[5][nc, 0], rec[6][nc, 0] = tt, mode
-        rec[7][nc] = plant.com(q, v)
-        rec[8][nc] = controller.reference(tt, mode)
-        S[S_NC] = nc + 1
-        return True
 
     try:
         controller.start(0.0, q, v, record)
@@ -559,11 +547,14 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
             reason, message = _failure_message(int(info[1]), info, opt)
             fail(reason, message, float(info[2]))
             break
-        if code == NEED_CONTROL:
+        if code == NEED_CONTROL:  # the controller decides in Python, the torque is compiled
             which = int(info[1])
-            if not python_control(t, mode):
+            try:
+                controller.decide(t, q, v, mode)
+            except StepFailure as err:
+                fail(err.reason, str(err), t)
                 break
-            at = (AFTER_CONTROL_1, AFTER_CONTROL_2, AFTER_CONTROL_3)[which - 1]
+            at = (_CONTROL_AT_TICK, AFTER_UNLOAD, AFTER_EVENT)[which - 1]
             if stop is not None and stop(res):  # the apex update records a stride
                 S[S_STOP] = 1.0
             continue

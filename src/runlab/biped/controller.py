@@ -343,11 +343,16 @@ class SlipEmbeddingController:
         """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""
         return self._slip_com(t)[0] if mode != FLIGHT else self._ballistic(t)[0]
 
-    def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
-        """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick."""
+    def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> None:
+        """The decision that a control call may have to make first: the apex update of the
+        plan (foot placement) at the first flight call after the planned apex."""
         if mode == FLIGHT and self._apex_pending and t >= self._plan.t0:
             self._stance_foot = None
             self._apex_update(t, q, v)
+
+    def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
+        """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick."""
+        self.decide(t, q, v, mode)
         T = self._terms(q, v)
         legs = (self.primary, 1 - self.primary)
         Jf_all, dJf_all = T.Jfeet, T.dJfeet_v

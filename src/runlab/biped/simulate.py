@@ -221,7 +221,7 @@ def simulate(
 
         t, q, v, mode, n = simulate_compiled(robot, controller, q, v, t_end, opt, stop, progress,
                                              res, (T, Q, V, TAU, F, MODE), fail, record,
-                                             event, checked_torque)  # fmt: skip
+                                             event)  # fmt: skip
         if n < n_max:  # the final state
             T[n], Q[n], V[n], MODE[n] = t, q, v, mode
             n += 1

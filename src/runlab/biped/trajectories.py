@@ -32,13 +32,22 @@ class Quintic:
         p0, v0, a0, p1, v1, a1 = (np.atleast_1d(np.asarray(x, dtype=float))
                                   for x in (p0, v0, a0, p1, v1, a1))  # fmt: skip
         T = max(t1 - t0, 1e-9)
-        c0, c1, c2 = p0, v0, a0 / 2
-        # Solve the three end conditions for c3, c4, c5.
-        A = np.array([[T**3, T**4, T**5], [3 * T**2, 4 * T**3, 5 * T**4],
-                      [6 * T, 12 * T**2, 20 * T**3]])  # fmt: skip
-        rhs = np.stack([p1 - (c0 + c1 * T + c2 * T**2), v1 - (c1 + 2 * c2 * T), a1 - 2 * c2])
-        c345 = np.linalg.solve(A, rhs)
-        return cls(t0, t0 + T, np.vstack([c0, c1, c2, c345]))
+        T2, T3, T4, T5 = T**2, T**3, T**4, T**5
+        c2 = a0 / 2
+        # Solve the three end conditions for c3, c4, c5 (filled in place: a fit is made at
+        # every reference switch, so its Python overhead counts).
+        A = np.empty((3, 3))
+        A[0, 0], A[0, 1], A[0, 2] = T3, T4, T5
+        A[1, 0], A[1, 1], A[1, 2] = 3 * T2, 4 * T3, 5 * T4
+        A[2, 0], A[2, 1], A[2, 2] = 6 * T, 12 * T2, 20 * T3
+        out = np.empty((6, p0.size))
+        out[0], out[1], out[2] = p0, v0, c2
+        rhs = out[3:]  # the solve's right-hand side, then (below) its solution
+        rhs[0] = p1 - (p0 + v0 * T + c2 * T2)
+        rhs[1] = v1 - (v0 + 2 * c2 * T)
+        rhs[2] = a1 - 2 * c2
+        out[3:] = np.linalg.solve(A, rhs)
+        return cls(t0, t0 + T, out)
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position, velocity and acceleration at time ``t``."""

@@ -73,6 +73,7 @@ class _Problem:
         self.rtol, self.atol = options.rtol, options.atol
         self.nfev = 0
         self.best: tuple[float, np.ndarray] | None = None  # best successful (norm, u)
+        self._last = None
         # Forward running uses the branch a <= pi/2 of sin(a) <= y0 / l0.
         ratio = apex.height / p.rest_length
         a_top = math.asin(ratio) if ratio < 1.0 else math.pi / 2 + 0.5
@@ -84,12 +85,23 @@ class _Problem:
         return u1 if self.sign > 0 else math.pi - u1
 
     def clip(self, u: np.ndarray) -> np.ndarray:
-        return np.array(
-            [np.clip(u[0], *ZETA_BOUNDS), np.clip(u[1], *self.a_bounds)], dtype=float
-        )
+        lo, hi = self.a_bounds
+        return np.array([min(max(u[0], ZETA_BOUNDS[0]), ZETA_BOUNDS[1]),
+                         min(max(u[1], lo), hi)], dtype=float)  # fmt: skip
 
     def evaluate(self, u: np.ndarray) -> tuple[np.ndarray | None, tuple[float, float]]:
-        """Scaled residual (None if the step fails) and the raw next apex."""
+        """Scaled residual (None if the step fails) and the raw next apex.
+
+        The last evaluation is kept: the answer re-evaluates the converged command.
+        """
+        key = (float(u[0]), float(u[1]))
+        if self._last is not None and self._last[0] == key:
+            return self._last[1]
+        out = self._evaluate(u)
+        self._last = (key, out)
+        return out
+
+    def _evaluate(self, u: np.ndarray) -> tuple[np.ndarray | None, tuple[float, float]]:
         self.nfev += 1
         p = self.p
         status, y1, v1, _, _, _ = _stance.apex_map(
@@ -101,7 +113,7 @@ class _Problem:
         res = np.array(
             [(y1 - self.target.height) / self.y_scale, (v1 - self.target.speed) / self.v_scale]
         )
-        norm = float(np.linalg.norm(res))
+        norm = _norm(res)
         if self.best is None or norm < self.best[0]:
             self.best = (norm, np.array(u, dtype=float))
         return res, (y1, v1)
@@ -131,6 +143,12 @@ class _Problem:
         return np.array([zeta, a])
 
 
+def _norm(r: np.ndarray) -> float:
+    """``np.linalg.norm`` of a 2-vector (``sqrt(r . r)``: two products, one addition, so
+    the same bits) without its call overhead."""
+    return math.sqrt(r[0] * r[0] + r[1] * r[1])
+
+
 def _newton(
     prob: _Problem, u: np.ndarray, tol: float, max_iter: int
 ) -> tuple[np.ndarray, np.ndarray | None]:
@@ -139,7 +157,7 @@ def _newton(
     if res is None:
         return u, None
     for _ in range(max_iter):
-        if np.max(np.abs(res)) < tol:
+        if max(abs(res[0]), abs(res[1])) < tol:
             return u, res
         J = np.empty((2, 2))
         ok = True
@@ -158,12 +176,12 @@ def _newton(
             step = -np.linalg.solve(J, res)
         except np.linalg.LinAlgError:
             return u, res
-        norm0 = np.linalg.norm(res)
+        norm0 = _norm(res)
         lam = 1.0
         for _ in range(12):
             trial = prob.clip(u + lam * step)
             rt, _ = prob.evaluate(trial)
-            if rt is not None and np.linalg.norm(rt) < norm0:
+            if rt is not None and _norm(rt) < norm0:
                 u, res = trial, rt
                 break
             lam *= 0.5
