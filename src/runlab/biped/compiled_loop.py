@@ -25,7 +25,7 @@ import numpy as np
 from runlab._jit import jit
 from runlab.biped import kernel
 from runlab.biped.coordinates import LEG_JOINTS, NQ, TH, Y
-from runlab.biped.dynamics import FLIGHT, BipedDynamics, impact, locate, rk4_from, solve
+from runlab.biped.dynamics import FLIGHT, BipedDynamics, accel, impact, locate, solve
 from runlab.biped.kernel import all_terms
 from runlab.biped.osc import osc_affine
 from runlab.biped.program import (  # noqa: F401 (the layout, re-exported)
@@ -279,6 +279,35 @@ def _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, t
 
 
 @jit
+def _rk4(q, v, dt, tau, mode, tab, a1):
+    """:func:`~runlab.biped.dynamics.rk4_from` written elementwise into fresh vectors: the
+    same operations in the same order (``tests/biped/test_compiled_loop.py``), without the
+    vector temporaries of its array expressions."""
+    hd = 0.5 * dt
+    sd = dt / 6.0
+    q2, v2 = np.empty(NQ), np.empty(NQ)
+    for i in range(NQ):
+        q2[i] = q[i] + hd * v[i]
+        v2[i] = v[i] + hd * a1[i]
+    a2 = accel(q2, v2, tau, mode, tab)[0]
+    q3, v3 = np.empty(NQ), np.empty(NQ)
+    for i in range(NQ):
+        q3[i] = q[i] + hd * v2[i]
+        v3[i] = v[i] + hd * a2[i]
+    a3 = accel(q3, v3, tau, mode, tab)[0]
+    q4, v4 = np.empty(NQ), np.empty(NQ)
+    for i in range(NQ):
+        q4[i] = q[i] + dt * v3[i]
+        v4[i] = v[i] + dt * a3[i]
+    a4 = accel(q4, v4, tau, mode, tab)[0]
+    qn, vn = np.empty(NQ), np.empty(NQ)
+    for i in range(NQ):
+        qn[i] = q[i] + sd * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
+        vn[i] = v[i] + sd * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
+    return qn, vn
+
+
+@jit
 def _stance_events(f, lam, mode):
     """:func:`~runlab.biped.dynamics.events` in stance from the feet ``f`` and ``lambda``."""
     out = np.empty(3)
@@ -370,7 +399,7 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
                 a_c, lam_c = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])
                 acc_ok = True
             g0 = g_fl if mode == FLIGHT else _stance_events(f_c, lam_c, mode)
-            q1, v1 = rk4_from(q, v, h, tau, mode, tab, a_c)
+            q1, v1 = _rk4(q, v, h, tau, mode, tab, a_c)
             if not math.isfinite(q1.sum() + v1.sum()):
                 info[0], info[1], info[2] = FAILED, F_STATE, t
                 failed = True
@@ -402,7 +431,7 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
                     terms, a_c, lam_c = terms1, a1, lam1
                     acc_ok = True
                 continue
-            q2, v2 = rk4_from(q, v, he, tau, mode, tab, a_c)
+            q2, v2 = _rk4(q, v, he, tau, mode, tab, a_c)
             q[:] = q2
             v[:] = v2
             t += he
