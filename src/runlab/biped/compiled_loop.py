@@ -25,7 +25,7 @@ import numpy as np
 from runlab._jit import jit
 from runlab.biped import kernel
 from runlab.biped.coordinates import LEG_JOINTS, NQ, TH, Y
-from runlab.biped.dynamics import FLIGHT, BipedDynamics, accel, impact, locate, solve
+from runlab.biped.dynamics import FLIGHT, BipedDynamics, impact, locate, solve
 from runlab.biped.kernel import all_terms
 from runlab.biped.osc import osc_affine
 from runlab.biped.program import (  # noqa: F401 (the layout, re-exported)
@@ -279,6 +279,15 @@ def _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, t
 
 
 @jit
+def _accel(q, v, tau, mode, tab):
+    """:func:`~runlab.biped.dynamics.accel`'s acceleration from
+    :func:`~runlab.biped.kernel.dynamics_terms` (the same ``M``, ``h`` and foot terms, not
+    the COM's): the same numbers."""
+    M, h, Jf, dJf = kernel.dynamics_terms(q, v, tab, mode >= 0)
+    return solve(M, h, tau, mode, Jf, dJf)[0]
+
+
+@jit
 def _rk4(q, v, dt, tau, mode, tab, a1):
     """:func:`~runlab.biped.dynamics.rk4_from` written elementwise into fresh vectors: the
     same operations in the same order (``tests/biped/test_compiled_loop.py``), without the
@@ -289,17 +298,17 @@ def _rk4(q, v, dt, tau, mode, tab, a1):
     for i in range(NQ):
         q2[i] = q[i] + hd * v[i]
         v2[i] = v[i] + hd * a1[i]
-    a2 = accel(q2, v2, tau, mode, tab)[0]
+    a2 = _accel(q2, v2, tau, mode, tab)
     q3, v3 = np.empty(NQ), np.empty(NQ)
     for i in range(NQ):
         q3[i] = q[i] + hd * v2[i]
         v3[i] = v[i] + hd * a2[i]
-    a3 = accel(q3, v3, tau, mode, tab)[0]
+    a3 = _accel(q3, v3, tau, mode, tab)
     q4, v4 = np.empty(NQ), np.empty(NQ)
     for i in range(NQ):
         q4[i] = q[i] + dt * v3[i]
         v4[i] = v[i] + dt * a3[i]
-    a4 = accel(q4, v4, tau, mode, tab)[0]
+    a4 = _accel(q4, v4, tau, mode, tab)
     qn, vn = np.empty(NQ), np.empty(NQ)
     for i in range(NQ):
         qn[i] = q[i] + sd * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])

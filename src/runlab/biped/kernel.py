@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from runlab._jit import jit
+from runlab._jit import jit, jit_inline
 from runlab.biped.params import BipedParams
 
 NQ = 7
@@ -104,16 +104,14 @@ def _point(c, cs, sn, dphi, D, q, J, a):
     return px, py
 
 
-@jit
-def all_terms(q, v, tab):
-    """``M, h, com, vcom, Jcom, dJcom_v, feet (2, 2), Jfeet (2, 2, 7), dJfeet_v (2, 2)``."""
-    mass, inertia, C, ang, Cfoot, D, g = tab
-    cs, sn, dphi = _angles(q, v, D)
+@jit_inline
+def _body_sums(q, tab, cs, sn, dphi, full, com, Jcom, dJcom):
+    """``M`` (symmetric) and ``h`` summed over the bodies, and the total mass; with ``full``
+    also the mass-weighted sums of the COM, its Jacobian and ``Jdot v`` (into ``com``,
+    ``Jcom``, ``dJcom``), which do not enter ``M`` and ``h``."""
+    mass, inertia, C, ang, _, D, g = tab
     M = np.zeros((NQ, NQ))
     h = np.zeros(NQ)
-    com = np.zeros(2)
-    Jcom = np.zeros((2, NQ))
-    dJcom = np.zeros(2)
     J = np.empty((2, NQ))
     a = np.empty(2)
     mt = 0.0
@@ -125,16 +123,41 @@ def all_terms(q, v, tab):
             for k in range(i, NQ):
                 M[i, k] += m * (J[0, i] * J[0, k] + J[1, i] * J[1, k]) + I_b * Dw[i] * Dw[k]
             h[i] += m * (J[0, i] * a[0] + J[1, i] * (a[1] + g))
-            Jcom[0, i] += m * J[0, i]
-            Jcom[1, i] += m * J[1, i]
-        com[0] += m * px
-        com[1] += m * py
-        dJcom[0] += m * a[0]
-        dJcom[1] += m * a[1]
+            if full:
+                Jcom[0, i] += m * J[0, i]
+                Jcom[1, i] += m * J[1, i]
+        if full:
+            com[0] += m * px
+            com[1] += m * py
+            dJcom[0] += m * a[0]
+            dJcom[1] += m * a[1]
         mt += m
     for i in range(NQ):
         for k in range(i + 1, NQ):
             M[k, i] = M[i, k]
+    return M, h, mt
+
+
+@jit_inline
+def _feet_terms(cs, sn, dphi, D, q, Cfoot):
+    feet = np.zeros((2, 2))
+    Jf = np.zeros((2, 2, NQ))
+    dJf = np.zeros((2, 2))
+    for leg in range(2):
+        px, py = _point(Cfoot[leg], cs, sn, dphi, D, q, Jf[leg], dJf[leg])
+        feet[leg, 0], feet[leg, 1] = px, py
+    return feet, Jf, dJf
+
+
+@jit
+def all_terms(q, v, tab):
+    """``M, h, com, vcom, Jcom, dJcom_v, feet (2, 2), Jfeet (2, 2, 7), dJfeet_v (2, 2)``."""
+    D, Cfoot = tab[5], tab[4]
+    cs, sn, dphi = _angles(q, v, D)
+    com = np.zeros(2)
+    Jcom = np.zeros((2, NQ))
+    dJcom = np.zeros(2)
+    M, h, mt = _body_sums(q, tab, cs, sn, dphi, True, com, Jcom, dJcom)
     com /= mt
     Jcom /= mt
     dJcom /= mt
@@ -142,13 +165,23 @@ def all_terms(q, v, tab):
     for i in range(NQ):
         vcom[0] += Jcom[0, i] * v[i]
         vcom[1] += Jcom[1, i] * v[i]
-    feet = np.zeros((2, 2))
-    Jf = np.zeros((2, 2, NQ))
-    dJf = np.zeros((2, 2))
-    for leg in range(2):
-        px, py = _point(Cfoot[leg], cs, sn, dphi, D, q, Jf[leg], dJf[leg])
-        feet[leg, 0], feet[leg, 1] = px, py
+    feet, Jf, dJf = _feet_terms(cs, sn, dphi, D, q, Cfoot)
     return M, h, com, vcom, Jcom, dJcom, feet, Jf, dJf
+
+
+@jit
+def dynamics_terms(q, v, tab, with_feet):
+    """``M, h, Jfeet, dJfeet_v``: what an acceleration needs, the same numbers as
+    :func:`all_terms` without the COM terms (and, in flight, without the feet: zeros)."""
+    D, Cfoot = tab[5], tab[4]
+    cs, sn, dphi = _angles(q, v, D)
+    none2, none27 = np.empty(0), np.empty((0, 0))
+    M, h, _ = _body_sums(q, tab, cs, sn, dphi, False, none2, none27, none2)
+    if with_feet:
+        _, Jf, dJf = _feet_terms(cs, sn, dphi, D, q, Cfoot)
+    else:
+        Jf, dJf = np.zeros((2, 2, NQ)), np.zeros((2, 2))
+    return M, h, Jf, dJf
 
 
 @jit
