@@ -41,6 +41,7 @@ bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_biped.py
 	$(PY) benchmarks/bench_bid.py
 	$(PY) benchmarks/bench_templates.py
+	$(PY) benchmarks/bench_coldstart.py
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

@@ -47,10 +47,12 @@ def closed_loop(robot: PlanarBiped, dynamics: str):
 
 
 def breakdown(robot: PlanarBiped) -> dict[str, float]:
-    """Share of the closed loop's time in the controller, the dynamics and the integration."""
+    """Share of the Python loop's time in the controller, the dynamics and the integration."""
     prof = cProfile.Profile()
+    ctrl = default_controller(robot, [APEX] * 20)
+    q0, v0 = initial_state(robot, APEX)
     prof.enable()
-    closed_loop(robot, "compiled")
+    simulate(robot, ctrl, q0, v0, T_END, options=SimOptions(engine="python"))
     prof.disable()
     st = pstats.Stats(prof)
     total = max(v[3] for v in st.stats.values())  # simulate()'s cumulative time
@@ -186,7 +188,7 @@ def main() -> None:
     t_ctrl = median_us(lambda: ctrl.control(res.t[j], q, v, 0), 500)
     print(f"{'controller.control, stance':32s} {t_ctrl:9.1f}   ({stance_ticks} stance ticks)")
 
-    print("\n# where the closed loop's time goes (compiled, cProfile, so slower than above)")
+    print("\n# where the Python loop's time goes (cProfile, so slower than above)")
     parts = breakdown(robot)
     total = parts.pop("total")
     for name, sec in parts.items():

@@ -92,6 +92,17 @@ def main() -> None:
     print(f"deadbeat_step median (200 random reachable targets)    {t_db * 1e3:6.3f} ms")
     print(f"deadbeat_step median (1.0 m, 5 m/s -> 1.05 m, 4.5 m/s)  {t_db_fixed * 1e3:6.3f} ms"
           "   (goal < 5 ms)")
+    # Unreachable targets: far from the apex; the answer is the closest command.
+    far, times = [], []
+    while len(far) < 20:
+        tg = ApexState(1.0 * rng.uniform(0.5, 2.0), max(0.0, 5.0 + rng.uniform(-4.0, 4.0)))
+        t0 = time.perf_counter()
+        cmd = deadbeat_step(p, apex, tg, strict=False)
+        if not cmd.exact:
+            far.append(tg)
+            times.append(time.perf_counter() - t0)
+    print(f"deadbeat_step on 20 unreachable targets: median {statistics.median(times) * 1e3:6.1f}"
+          f" ms, max {max(times) * 1e3:6.1f} ms   (goal <= 10 ms)")
 
 
 if __name__ == "__main__":
