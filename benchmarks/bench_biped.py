@@ -96,7 +96,7 @@ def tick_breakdown(robot: PlanarBiped) -> None:
 
     from runlab.biped import compiled_loop as cl
     from runlab.biped import kernel
-    from runlab.biped.dynamics import solve
+    from runlab.biped.dynamics import rk4_from, solve
 
     @njit
     def control_part(n, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab):
@@ -112,7 +112,7 @@ def tick_breakdown(robot: PlanarBiped) -> None:
         for _ in range(n):
             terms = kernel.all_terms(q, v, tab)
             a = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])[0]
-            s += cl._rk4(q, v, 1e-3, tau, mode, tab, a)[0][0]
+            s += rk4_from(q, v, 1e-3, tau, mode, tab, a)[0][0]
         return s
 
     @njit

@@ -92,22 +92,3 @@ def test_other_controllers_and_the_pinocchio_backend_use_the_python_loop(monkeyp
     assert not r.fell
     with pytest.raises(AssertionError, match="must not run"):
         biped.run(ROBOT, [ApexState(0.8, 1.0)] * 2)
-
-
-def test_the_loops_rk4_is_the_plants():
-    """The compiled loop's elementwise RK4 gives the bits of the plant's rk4."""
-    from runlab.biped import kernel
-    from runlab.biped.compiled_loop import _rk4
-    from runlab.biped.dynamics import accel, rk4
-
-    tab = kernel.tables(ROBOT.params)
-    rng = np.random.default_rng(3)
-    q0, v0 = biped.initial_state(ROBOT, ApexState(0.8, 2.0))
-    for _ in range(200):
-        q = q0 + 0.05 * rng.normal(size=7)
-        v = v0 + 0.5 * rng.normal(size=7)
-        tau = 20.0 * rng.normal(size=4)
-        for mode in (-1, 0, 1):
-            a1 = accel(q, v, tau, mode, tab)[0]
-            x, y = _rk4(q, v, 1e-3, tau, mode, tab, a1), rk4(q, v, 1e-3, tau, mode, tab)
-            assert np.array_equal(x[0], y[0]) and np.array_equal(x[1], y[1])

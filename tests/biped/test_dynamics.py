@@ -220,13 +220,13 @@ def test_compiled_accelerations_and_impact_match_the_numpy_kkt_solvers(name, q, 
     tab = kernel.tables(p)
     t = r.terms(q, v)
     M, h = t.M, t.h
-    qdd, lam, _ = dynamics.accel(q, v, tau, -1, tab)
+    qdd, lam = dynamics.accel(q, v, tau, -1, tab)
     close(qdd, np.linalg.solve(M, np.concatenate([np.zeros(3), tau]) - h), rtol=1e-9)
     assert np.all(lam == 0.0)
     for leg in (0, 1):
         J, dJv = t.Jfeet[leg], t.dJfeet_v[leg]
         want_qdd, want_lam = stance_acceleration(M, h, J, dJv, tau)
-        qdd, lam, _ = dynamics.accel(q, v, tau, leg, tab)
+        qdd, lam = dynamics.accel(q, v, tau, leg, tab)
         close(qdd, want_qdd, rtol=1e-8)
         close(lam, want_lam, rtol=1e-8)
         vp, imp = dynamics.impact(q, v, leg, tab)
@@ -262,7 +262,7 @@ def test_osc_affine_is_the_task_acceleration(q, v):
     tau = np.array([3.0, -20.0, 7.0, 11.0])
     for mode in (-1, 0, 1):
         A, b = osc_affine(t.M, t.h, Jw, dJw, t.Jfeet, t.dJfeet_v, mode)
-        qdd, _, _ = dynamics.accel(q, v, tau, mode, tab)
+        qdd, _ = dynamics.accel(q, v, tau, mode, tab)
         close(A @ tau + b, Jw @ qdd + dJw, rtol=1e-7)
 
 

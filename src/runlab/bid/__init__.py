@@ -28,15 +28,4 @@ _EXPORTS = {
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = [
-    "BIDCommand",
-    "BIDController",
-    "BIDParams",
-    "BIDRun",
-    "InfeasiblePlan",
-    "Preview",
-    "plan_horizontal",
-    "plan_preview",
-    "plan_vertical",
-    "simulate",
-]
+__all__ = sorted(_EXPORTS)

@@ -32,22 +32,4 @@ _EXPORTS = {
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = [
-    "Backend",
-    "BipedDynamics",
-    "BipedParams",
-    "BipedResult",
-    "BipedRun",
-    "ControllerParams",
-    "MomentumFootPlacement",
-    "PlanarBiped",
-    "SimOptions",
-    "SlipEmbeddingController",
-    "SlipStridePlanner",
-    "cylinder_link_inertia",
-    "default_controller",
-    "initial_state",
-    "run",
-    "simulate",
-    "standing_configuration",
-]
+__all__ = sorted(_EXPORTS)

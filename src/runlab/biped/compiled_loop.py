@@ -25,7 +25,7 @@ import numpy as np
 from runlab._jit import jit
 from runlab.biped import kernel
 from runlab.biped.coordinates import LEG_JOINTS, NQ, TH, Y
-from runlab.biped.dynamics import FLIGHT, BipedDynamics, impact, locate, solve
+from runlab.biped.dynamics import FLIGHT, impact, locate, rk4_from, solve
 from runlab.biped.kernel import all_terms
 from runlab.biped.osc import osc_affine
 from runlab.biped.program import (  # noqa: F401 (the layout, re-exported)
@@ -72,14 +72,15 @@ S_DRIFT = 9
 S_STOP = 10  # stop at the end of this tick
 S_SIZE = 11
 
-# Where to resume.
-AT_TICK = 0
-AFTER_CONTROL_1 = 1  # the tick's torque came from Python
-AFTER_UNLOAD = 2  # Python handled the liftoff at the tick boundary
-AFTER_CONTROL_2 = 3
-AFTER_EVENT = 4  # Python handled an event inside the tick
-AFTER_CONTROL_3 = 5
-_CONTROL_AT_TICK = 6  # internal: the tick's state is recorded, its control call is next
+# The stages of a tick, where _segment starts (Python resumes at AT_TICK, CONTROL_AT_TICK
+# after the controller's decision, AFTER_UNLOAD, AFTER_EVENT or SUBSTEPS).
+AT_TICK = 0  # a new tick
+CONTROL_AT_TICK = 1  # the tick's state is recorded, its control call is next
+UNLOAD_CHECK = 2  # the torque is known; in stance, the check that it keeps the foot loaded
+AFTER_UNLOAD = 3  # Python handled the liftoff at the tick boundary; a flight control call
+HOLD = 4  # the torque is held for the tick
+AFTER_EVENT = 5  # Python handled a contact event inside the tick; the torque is recomputed
+SUBSTEPS = 6  # the integration of the tick goes on
 # What it returned for.
 DONE = 0
 STOPPED = 1
@@ -279,44 +280,6 @@ def _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, t
 
 
 @jit
-def _accel(q, v, tau, mode, tab):
-    """:func:`~runlab.biped.dynamics.accel`'s acceleration from
-    :func:`~runlab.biped.kernel.dynamics_terms` (the same ``M``, ``h`` and foot terms, not
-    the COM's): the same numbers."""
-    M, h, Jf, dJf = kernel.dynamics_terms(q, v, tab, mode >= 0)
-    return solve(M, h, tau, mode, Jf, dJf)[0]
-
-
-@jit
-def _rk4(q, v, dt, tau, mode, tab, a1):
-    """:func:`~runlab.biped.dynamics.rk4_from` written elementwise into fresh vectors: the
-    same operations in the same order (``tests/biped/test_compiled_loop.py``), without the
-    vector temporaries of its array expressions."""
-    hd = 0.5 * dt
-    sd = dt / 6.0
-    q2, v2 = np.empty(NQ), np.empty(NQ)
-    for i in range(NQ):
-        q2[i] = q[i] + hd * v[i]
-        v2[i] = v[i] + hd * a1[i]
-    a2 = _accel(q2, v2, tau, mode, tab)
-    q3, v3 = np.empty(NQ), np.empty(NQ)
-    for i in range(NQ):
-        q3[i] = q[i] + hd * v2[i]
-        v3[i] = v[i] + hd * a2[i]
-    a3 = _accel(q3, v3, tau, mode, tab)
-    q4, v4 = np.empty(NQ), np.empty(NQ)
-    for i in range(NQ):
-        q4[i] = q[i] + dt * v3[i]
-        v4[i] = v[i] + dt * a3[i]
-    a4 = _accel(q4, v4, tau, mode, tab)
-    qn, vn = np.empty(NQ), np.empty(NQ)
-    for i in range(NQ):
-        qn[i] = q[i] + sd * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
-        vn[i] = v[i] + sd * (a1[i] + 2.0 * a2[i] + 2.0 * a3[i] + a4[i])
-    return qn, vn
-
-
-@jit
 def _stance_events(f, lam, mode):
     """:func:`~runlab.biped.dynamics.events` in stance from the feet ``f`` and ``lambda``."""
     out = np.empty(3)
@@ -362,17 +325,17 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
             Q[n] = q
             V[n] = v
             rec[9][n, 0] = mode
-            at = _CONTROL_AT_TICK
-        if at == _CONTROL_AT_TICK or at == AFTER_UNLOAD:  # (after the unload: MODE[n] = FLIGHT)
-            which = 1 if at == _CONTROL_AT_TICK else 2
+            at = CONTROL_AT_TICK
+        if at == CONTROL_AT_TICK or at == AFTER_UNLOAD:  # (after the unload: MODE[n] = FLIGHT)
+            which = 1 if at == CONTROL_AT_TICK else 2
             got = _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab,
                                  terms, tau, rec, S, info)  # fmt: skip
             if got != 0:
                 S[S_T], S[S_MODE], S[S_N] = t, mode, n
                 return
             acc_ok = False
-            at = AFTER_CONTROL_1 if which == 1 else AFTER_CONTROL_2
-        if at == AFTER_CONTROL_1:
+            at = UNLOAD_CHECK if which == 1 else HOLD
+        if at == UNLOAD_CHECK:
             if mode != FLIGHT:
                 a_c, lam_c = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])
                 acc_ok = True
@@ -381,14 +344,14 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
                     info[0], info[1], info[2], info[3] = EVENT, 3, t, mode
                     return
                 F[n] = lam_c
-            at = AFTER_CONTROL_2
-        if at == AFTER_CONTROL_2:
+            at = HOLD
+        if at == HOLD:
             TAU[n] = tau
             n += 1
             t_tick_end = min(t + dt, t_end)
             S[S_TICK_END] = t_tick_end
             S[S_H_SUB] = (t_tick_end - t) / substeps
-            at = AFTER_CONTROL_3
+            at = SUBSTEPS
         elif at == AFTER_EVENT:
             if update_on_event:
                 got = _control_point(3, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab,
@@ -397,7 +360,7 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
                     S[S_T], S[S_MODE], S[S_N] = t, mode, n
                     return
                 acc_ok = False
-            at = AFTER_CONTROL_3
+            at = SUBSTEPS
         # ------------------------------------------------ substeps of the tick
         t_tick_end = S[S_TICK_END]
         h_sub = S[S_H_SUB]
@@ -408,7 +371,7 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
                 a_c, lam_c = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])
                 acc_ok = True
             g0 = g_fl if mode == FLIGHT else _stance_events(f_c, lam_c, mode)
-            q1, v1 = _rk4(q, v, h, tau, mode, tab, a_c)
+            q1, v1 = rk4_from(q, v, h, tau, mode, tab, a_c)
             if not math.isfinite(q1.sum() + v1.sum()):
                 info[0], info[1], info[2] = FAILED, F_STATE, t
                 failed = True
@@ -440,7 +403,7 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
                     terms, a_c, lam_c = terms1, a1, lam1
                     acc_ok = True
                 continue
-            q2, v2 = _rk4(q, v, he, tau, mode, tab, a_c)
+            q2, v2 = rk4_from(q, v, he, tau, mode, tab, a_c)
             q[:] = q2
             v[:] = v2
             t += he
@@ -546,8 +509,7 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
     ``notify``). Returns
     ``(t, q, v, mode, n)`` at the end.
     """
-    plant = BipedDynamics(robot, "compiled")
-    tab = plant.tab
+    tab = kernel.tables(robot.params)
     T, Q, V, TAU, F, MODE = arrays
     n_max = T.shape[0]
     ncall = 2 * n_max + 16
@@ -592,7 +554,7 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
             except StepFailure as err:
                 fail(err.reason, str(err), t)
                 break
-            at = (_CONTROL_AT_TICK, AFTER_UNLOAD, AFTER_EVENT)[which - 1]
+            at = (CONTROL_AT_TICK, AFTER_UNLOAD, AFTER_EVENT)[which - 1]
             if stop is not None and stop(res):  # the apex update records a stride
                 S[S_STOP] = 1.0
             continue
@@ -607,7 +569,7 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
             rec[9][n, 0] = FLIGHT
             at = AFTER_UNLOAD
         else:  # a contact switch recomputes the torque (update_on_event), an apex does not
-            at = AFTER_EVENT if kind_ev < 2 else AFTER_CONTROL_3
+            at = AFTER_EVENT if kind_ev < 2 else SUBSTEPS
         if progress is not None:
             progress(tt)
         if stop is not None and stop(res):

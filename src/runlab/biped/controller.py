@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from runlab.biped import program as layout
 from runlab.biped.controller_params import ControllerParams
 from runlab.biped.dynamics import FLIGHT, Backend, BipedDynamics
 from runlab.biped.model import TH, PlanarBiped
@@ -190,10 +191,14 @@ class SlipEmbeddingController:
             self._slip_cache = (t, self._plan, self._td_shift, state)
         return state
 
+    def _load_end(self) -> float:
+        """Plan time of mid-stance [s], where the loading half of stance ends."""
+        plan = self._plan
+        return 0.5 * (plan.t_touchdown + plan.t_liftoff)
+
     def _loading(self, t: float) -> bool:
         """In the first half of the planned stance."""
-        plan = self._plan
-        return self._plan_time(t) < 0.5 * (plan.t_touchdown + plan.t_liftoff)
+        return self._plan_time(t) < self._load_end()
 
     def _stance_refs(self):
         foot = self._stance_foot
@@ -294,24 +299,25 @@ class SlipEmbeddingController:
         (:mod:`runlab.biped.compiled_loop`), which evaluates them with the same operations.
 
         Returns ``(P, Qc, Qt, plan)``: scalars ``P`` (layout ``P_*`` of
-        :mod:`runlab.biped.compiled_loop`), quintic coefficients ``Qc`` (7, 6, 2) and their
+        :mod:`runlab.biped.program`), quintic coefficients ``Qc`` (7, 6, 2) and their
         time intervals ``Qt`` (7, 2) (slots: three swing-path segments, the foot height, the
-        lift, the two blends), and the plan's dense arrays ``plan`` (``(kind, args,
-        t_apex)``: 0 a SLIP stride, 1 a TSLIP stride).
+        lift, the two blends), and the plan's dense arrays ``plan``
+        (:meth:`~runlab.biped.planners.StepStride.dense`).
         """
-        from runlab.biped import program as cl
-
-        P = np.zeros(cl.P_SIZE)
+        P = np.zeros(layout.P_SIZE)
         Qc = np.zeros((7, 6, 2))
         Qt = np.zeros((7, 2))
         p = self.p
-        P[cl.P_KIND] = self._ref_kind
-        P[cl.P_PRIMARY] = self.primary
-        P[cl.P_G], P[cl.P_KP], P[cl.P_KD] = self.g, p.kp, p.kd
-        P[cl.P_MIN_LOAD], P[cl.P_FRICTION], P[cl.P_CLEAR] = (p.min_load, p.command_friction,
-                                                             p.clearance)  # fmt: skip
+        P[layout.P_KIND] = self._ref_kind
+        P[layout.P_PRIMARY] = self.primary
+        P[layout.P_G], P[layout.P_KP], P[layout.P_KD] = self.g, p.kp, p.kd
+        P[layout.P_MIN_LOAD] = p.min_load
+        P[layout.P_FRICTION] = p.command_friction
+        P[layout.P_CLEAR] = p.clearance
         t0, c0, v0 = self._lo_state
-        P[cl.P_LO_T], P[cl.P_LO_C : cl.P_LO_C + 2], P[cl.P_LO_V : cl.P_LO_V + 2] = t0, c0, v0
+        P[layout.P_LO_T] = t0
+        P[layout.P_LO_C : layout.P_LO_C + 2] = c0
+        P[layout.P_LO_V : layout.P_LO_V + 2] = v0
 
         def put(slot, quintic):
             n = quintic.coeffs.shape[1]
@@ -320,24 +326,21 @@ class SlipEmbeddingController:
 
         if self._ref_kind == REF_FLIGHT:
             segs = self._foot_x.segments
-            P[cl.P_NSEG] = len(segs)
+            P[layout.P_NSEG] = len(segs)
             for i, seg in enumerate(segs):
-                put(cl.Q_SWING + i, seg)
-            P[cl.P_FOOT_X_T1], P[cl.P_FOOT_X_TARGET] = self._foot_x.t1, self._foot_x_target
-            put(cl.Q_FOOT_Y, self._foot_y)
-            put(cl.Q_LIFT, self._lift)
+                put(layout.Q_SWING + i, seg)
+            P[layout.P_FOOT_X_T1], P[layout.P_FOOT_X_TARGET] = self._foot_x.t1, self._foot_x_target
+            put(layout.Q_FOOT_Y, self._foot_y)
+            put(layout.Q_LIFT, self._lift)
         else:
-            P[cl.P_FOOT : cl.P_FOOT + 2] = self._stance_foot
+            P[layout.P_FOOT : layout.P_FOOT + 2] = self._stance_foot
         for i, ref in enumerate(self._refs):
-            put(cl.Q_BLEND + i, ref.blend._q)
+            put(layout.Q_BLEND + i, ref.blend._q)
         plan = self._plan
-        P[cl.P_PLAN_T0], P[cl.P_TD_SHIFT] = plan.t0, self._td_shift
-        P[cl.P_LOAD_END] = 0.5 * (plan.t_touchdown + plan.t_liftoff)
-        P[cl.P_APEX_PENDING] = self._apex_pending
-        from runlab.tslip.step import TslipStep
-
-        kind = 1 if isinstance(plan.step, TslipStep) else 0
-        return P, Qc, Qt, (kind, plan.step._dense_args, plan.step.t_apex)
+        P[layout.P_PLAN_T0], P[layout.P_TD_SHIFT] = plan.t0, self._td_shift
+        P[layout.P_LOAD_END] = self._load_end()
+        P[layout.P_APEX_PENDING] = self._apex_pending
+        return P, Qc, Qt, plan.dense()
 
     def reference(self, t: float, mode: int) -> np.ndarray:
         """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""

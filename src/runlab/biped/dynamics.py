@@ -24,7 +24,7 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.biped import kernel
-from runlab.biped.kernel import all_terms, com_velocity, feet
+from runlab.biped.kernel import all_terms, com_velocity, dynamics_terms, feet
 from runlab.biped.model import PlanarBiped, Terms
 from runlab.biped.options import BACKENDS, Backend  # noqa: F401 (re-exported)
 from runlab.hybrid.events import bracket_update, trial_point
@@ -108,10 +108,11 @@ def solve(M, h, tau, mode, Jf, dJf):
 
 @jit
 def accel(q, v, tau, mode, tab):
-    """``(qddot, lambda, vcom)`` at a state under torque ``tau`` (see :func:`solve`)."""
-    M, h, _, vcom, _, _, _, Jf, dJf = all_terms(q, v, tab)
-    qdd, lam = solve(M, h, tau, mode, Jf, dJf)
-    return qdd, lam, vcom
+    """``(qddot, lambda)`` at a state under torque ``tau`` (see :func:`solve`); the model
+    terms from :func:`~runlab.biped.kernel.dynamics_terms` (``all_terms``' numbers, without
+    the COM terms, and in flight without the feet)."""
+    M, h, Jf, dJf = dynamics_terms(q, v, tab, mode >= 0)
+    return solve(M, h, tau, mode, Jf, dJf)
 
 
 @jit
@@ -146,7 +147,7 @@ def events(q, v, tau, mode, tab):
     if mode < 0:
         out[0], out[1], out[2] = f[0, 1], f[1, 1], com_velocity(q, v, tab)[1]
         return out
-    _, lam, _ = accel(q, v, tau, mode, tab)
+    _, lam = accel(q, v, tau, mode, tab)
     out[0], out[1], out[2] = lam[1], f[1 - mode, 1], 1.0
     return out
 
@@ -183,6 +184,11 @@ def _pin_com(q, v, robot: PlanarBiped):
     return robot.com(q)
 
 
+def _pin_dynamics_terms(q, v, robot: PlanarBiped, with_feet):
+    T = robot.terms(q, v)
+    return T.M, T.h, T.Jfeet, T.dJfeet_v
+
+
 def _pin_feet(q, robot: PlanarBiped):
     return robot.feet(q)
 
@@ -195,12 +201,14 @@ def _python_twins() -> dict[str, types.FunctionType]:
     """The functions above as plain Python, with the model read from Pinocchio.
 
     Each twin is built from the compiled function's own code object, with the globals
-    ``all_terms``, ``feet`` and ``com_velocity`` bound to the Pinocchio model and the
-    functions of this module bound to their twins; the linear algebra stays compiled.
+    ``all_terms``, ``dynamics_terms``, ``feet`` and ``com_velocity`` bound to the Pinocchio
+    model and the functions of this module bound to their twins; the linear algebra stays
+    compiled.
     """
     names = ("accel", "rk4", "rk4_from", "events", "locate", "impact")
     env = dict(globals())
-    env.update(all_terms=_pin_all_terms, feet=_pin_feet, com_velocity=_pin_com_velocity)
+    env.update(all_terms=_pin_all_terms, dynamics_terms=_pin_dynamics_terms, feet=_pin_feet,
+               com_velocity=_pin_com_velocity)  # fmt: skip
     for name in names:
         py = globals()[name].py_func
         env[name] = types.FunctionType(py.__code__, env, name, py.__defaults__)
@@ -244,8 +252,7 @@ class BipedDynamics:
     def accel(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray,
               mode: int) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
         """``(qddot, lambda)`` in ``mode`` under torque ``tau``."""
-        qdd, lam, _ = self._accel(q, v, tau, mode, self.tab)
-        return qdd, lam
+        return self._accel(q, v, tau, mode, self.tab)
 
     def rk4(self, q, v, h: float, tau, mode: int):
         """One RK4 step of length ``h`` [s]: ``(q, v)``."""

@@ -91,8 +91,40 @@ class StrideLog:
     vpp: tuple[float, float] | None = None  # TSLIP-VPPC: (vpp_angle [rad], vpp_distance [m])
 
 
+class StepStride:
+    """A template stride in world time, read from its step (``self.step``, times from the
+    starting apex): the parts of a :class:`~runlab.hybrid.StridePlan` that both templates
+    share. ``DENSE_KIND`` names the step's dense arrays for the compiled loop (0 a
+    :class:`runlab.slip.SlipStep`, 1 a :class:`runlab.tslip.TslipStep`)."""
+
+    DENSE_KIND = 0
+
+    @property
+    def t_touchdown(self) -> float:
+        """Touchdown time from the starting apex [s]."""
+        return self.step.t_touchdown
+
+    @property
+    def t_liftoff(self) -> float:
+        """Liftoff time from the starting apex [s]."""
+        return self.step.t_liftoff
+
+    @property
+    def t_apex(self) -> float:
+        """Time of the next apex from the starting apex [s]."""
+        return self.step.t_apex
+
+    def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Template COM position, velocity, acceleration at stride time ``t`` [s]."""
+        return self.step.com_state_at(t)
+
+    def dense(self) -> tuple[int, tuple, float]:
+        """``(DENSE_KIND, the step's dense arrays, t_apex)`` for the compiled loop."""
+        return self.DENSE_KIND, self.step._dense_args, self.step.t_apex
+
+
 @dataclass(frozen=True)
-class SlipStride:
+class SlipStride(StepStride):
     """A planned SLIP stride in world time: the :class:`~runlab.hybrid.StridePlan` of the biped.
 
     Attributes
@@ -119,28 +151,9 @@ class SlipStride:
     log: StrideLog | None = None
 
     @property
-    def t_touchdown(self) -> float:
-        """Touchdown time from the starting apex [s]."""
-        return self.step.t_touchdown
-
-    @property
-    def t_liftoff(self) -> float:
-        """Liftoff time from the starting apex [s]."""
-        return self.step.t_liftoff
-
-    @property
-    def t_apex(self) -> float:
-        """Time of the next apex from the starting apex [s]."""
-        return self.step.t_apex
-
-    @property
     def foot_x(self) -> float:
         """Foot target on the ground [m]: the SLIP foothold plus the offset."""
         return self.step.foot_x + self.foot_offset
-
-    def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """SLIP COM position, velocity, acceleration at stride time ``t`` [s]."""
-        return self.step.com_state_at(t)
 
 
 class SlipStridePlanner:

@@ -34,7 +34,7 @@ import numpy as np
 
 from runlab.biped.controller import ControllerParams, SlipEmbeddingController
 from runlab.biped.model import PlanarBiped
-from runlab.biped.planners import MeasuredState, StrideLog, ballistic
+from runlab.biped.planners import MeasuredState, StepStride, StrideLog, ballistic
 from runlab.errors import InvalidParameter
 from runlab.slip.options import StanceOptions
 from runlab.slip.params import ApexState
@@ -62,7 +62,7 @@ def biped_tslip_params(robot: PlanarBiped, stiffness: float = 25_000.0) -> Tslip
 
 
 @dataclass(frozen=True)
-class TslipStride:
+class TslipStride(StepStride):
     """A planned TSLIP-VPPC stride in world time (a :class:`~runlab.hybrid.StridePlan`).
 
     Attributes
@@ -78,6 +78,8 @@ class TslipStride:
         The apex decision (set on the apex re-plan).
     """
 
+    DENSE_KIND = 1
+
     step: TslipStep
     t0: float
     command: TslipDeadbeat
@@ -85,25 +87,9 @@ class TslipStride:
     log: StrideLog | None = None
 
     @property
-    def t_touchdown(self) -> float:
-        return self.step.t_touchdown
-
-    @property
-    def t_liftoff(self) -> float:
-        return self.step.t_liftoff
-
-    @property
-    def t_apex(self) -> float:
-        return self.step.t_apex
-
-    @property
     def foot_x(self) -> float:
         """The template's foothold [m] (no offset)."""
         return self.step.foot_x
-
-    def com_state_at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Template COM position, velocity, acceleration at stride time ``t`` [s]."""
-        return self.step.com_state_at(t)
 
 
 # The measured apex speed can be a hair below zero when hopping in place.

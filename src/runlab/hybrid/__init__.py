@@ -22,5 +22,4 @@ _EXPORTS = {
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = ["Controller", "Failure", "HasFailure", "Plant", "StepPlanner", "StridePlan",
-           "bracket_update", "illinois", "trial_point"]  # fmt: skip
+__all__ = sorted(_EXPORTS)

@@ -21,19 +21,4 @@ _EXPORTS = {
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = [
-    "ApexState",
-    "DeadbeatCommand",
-    "SlipParams",
-    "SlipRun",
-    "SlipStep",
-    "StanceOptions",
-    "StepFailure",
-    "UnreachableTarget",
-    "deadbeat_step",
-    "paper_alpha",
-    "return_map",
-    "run_deadbeat",
-    "simulate_step",
-    "touchdown_angle_from_paper",
-]
+__all__ = sorted(_EXPORTS)

@@ -24,16 +24,4 @@ _EXPORTS = {
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
-__all__ = [
-    "StepFailure",
-    "TslipApex",
-    "TslipDeadbeat",
-    "TslipParams",
-    "TslipStep",
-    "VppCommand",
-    "deadbeat_step",
-    "from_paper",
-    "return_map",
-    "simulate_step",
-    "to_paper",
-]
+__all__ = sorted(_EXPORTS)

@@ -14,7 +14,7 @@ def plot_apex(run) -> plt.Figure:
     fig, axes = plt.subplots(3, 1, figsize=(8, 7.5), sharex=True, layout="constrained")
     k = np.arange(len(s["apex_height"]))
     kt = np.arange(1, len(s["target_height"]) + 1)
-    if s["config"].get("controller") == "tslip-vppc":
+    if s["config"]["controller"] == "tslip-vppc":
         label = "TSLIP-VPPC"
     else:
         label = "proposed (trunk control)" if s["config"]["trunk_control"] else "no trunk control"

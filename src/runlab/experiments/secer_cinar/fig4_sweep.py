@@ -144,10 +144,10 @@ def plot(result: Result):
     fig, axes = plt.subplots(nrow, ncol, figsize=(4 * ncol, 3.2 * nrow), squeeze=False,
                              sharex=True, sharey=True, layout="constrained")  # fmt: skip
     for ax, m in zip(axes.flat, masses, strict=False):
-        for name in cfg.get("controllers", ["momentum"]):
+        for name in cfg["controllers"]:
             color, ls, label = CONTROLLER_STYLE[name]
             cells = [c for c in summary["cells"]
-                     if c["link_mass_kg"] == m and c.get("controller", "momentum") == name]
+                     if c["link_mass_kg"] == m and c["controller"] == name]
             dev = [np.nan if c["fell"] else c["pitch_deviation_deg"] for c in cells]
             ax.plot([c["speed_m_per_s"] for c in cells], dev, ls, color=color, marker="o",
                     label=label)  # fmt: skip
@@ -171,7 +171,7 @@ def plot(result: Result):
 def table(summary: dict) -> str:
     """A Markdown table of the deviation per (link mass, speed), a column per controller."""
     cfg = summary["config"]
-    names = cfg.get("controllers", ["momentum"])
+    names = cfg["controllers"]
     head = "| m_l [kg] | speed [m/s] | " + " | ".join(
         f"{n} max / rms [deg]" for n in names) + " |"  # fmt: skip
     lines = [head, "|" + " --- |" * (2 + len(names))]
@@ -180,7 +180,7 @@ def table(summary: dict) -> str:
             row = [f"{m:g}", f"{v:g}"]
             for n in names:
                 c = next(c for c in summary["cells"] if c["link_mass_kg"] == m
-                         and c["speed_m_per_s"] == v and c.get("controller", "momentum") == n)
+                         and c["speed_m_per_s"] == v and c["controller"] == n)
                 row.append("fell" if c["fell"] else
                            f"{c['max_apex_pitch_deg']:.3f} / {c['rms_pitch_deg']:.3f}")
             lines.append("| " + " | ".join(row) + " |")
