@@ -13,6 +13,7 @@ from enum import StrEnum
 import numpy as np
 
 from runlab.biped.actuators import NO_LIMITS, ActuatorParams
+from runlab.biped.mjcf import MujocoParams
 from runlab.errors import InvalidParameter
 from runlab.parameters import bool_param, choice_param, int_param, param, validate
 from runlab.units import rad
@@ -36,6 +37,9 @@ class Backend(StrEnum):
 
 
 BACKENDS = tuple(b.value for b in Backend)
+
+#: The physics engines of the plant.
+PLANTS = ("runlab", "mujoco")
 
 #: The two loops of :func:`runlab.biped.simulate.simulate`.
 ENGINES = ("compiled", "python")
@@ -94,6 +98,12 @@ class SimOptions:
         A horizontal push on the hip (the trunk's joint point) at the first tick at or
         after ``push_time`` [s], as an impulse [N s] (a pulse far shorter than a tick; the
         stance foot is held through it). 0 (default): no push. A push runs the Python loop.
+    plant : str
+        ``"runlab"`` (default): runlab's rigid-contact hybrid model; ``"mujoco"``: the same
+        robot in MuJoCo (:mod:`runlab.biped.mujoco_plant`: soft contact with friction, a
+        soft loop closure, contacts seen at ticks; strict control only).
+    mujoco : MujocoParams
+        MuJoCo's time step and contact settings (``plant="mujoco"``).
     engine : str
         ``"compiled"`` (default): runlab's controller, plant and events run in one compiled
         loop between the controller's decisions (:mod:`runlab.biped.compiled_loop`), when
@@ -122,11 +132,18 @@ class SimOptions:
     sensor_seed: int = int_param(0, lo=0, hi=2**32 - 1)
     push_time: float = param(0.0, unit="s", lo=0.0)
     push_impulse: float = param(0.0, unit="N s", lo=-500.0, hi=500.0)
+    plant: str = choice_param("runlab", PLANTS)
+    mujoco: MujocoParams = field(default_factory=MujocoParams)
 
     def __post_init__(self) -> None:
         validate(self)
         if not isinstance(self.actuators, ActuatorParams):
             raise InvalidParameter("actuators", self.actuators, "an ActuatorParams")
+        if not isinstance(self.mujoco, MujocoParams):
+            raise InvalidParameter("mujoco", self.mujoco, "a MujocoParams")
+        if self.plant == "mujoco" and self.update_on_event:
+            raise InvalidParameter("control", "ideal", "'strict' with plant='mujoco' (MuJoCo's "
+                                   "contacts are seen at ticks)")  # fmt: skip
 
     @property
     def ground(self) -> np.ndarray:

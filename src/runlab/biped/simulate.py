@@ -81,6 +81,9 @@ class BipedResult(HasFailure):
     max_constraint_drift: float = 0.0
     min_load: float = 0.0  # [N], below which the friction ratio is not evaluated
     event_count: dict[str, int] = field(default_factory=lambda: defaultdict(int))
+    plant: str = "runlab"
+    max_penetration: float = 0.0  # [m], MuJoCo's soft contact only
+    max_loop_error: float = 0.0  # [m], MuJoCo's soft loop closure only
 
     @property
     def sim_time_s(self) -> float:
@@ -172,6 +175,11 @@ def simulate(
         Never raises on a fall: the failure, its time and state are in the result.
     """
     opt = options or SimOptions()
+    if opt.plant == "mujoco":
+        from runlab.biped.mujoco_plant import simulate_mujoco
+
+        return simulate_mujoco(robot, controller, q0, v0, t_end, options=opt,
+                               settings=opt.mujoco, stop=stop, progress=progress)  # fmt: skip
     q, v = check_state("q0", q0).copy(), check_state("v0", v0).copy()
     if not (t_end > 0 and math.isfinite(t_end)):
         raise InvalidParameter("t_end", t_end, "a finite number > 0 [s]")

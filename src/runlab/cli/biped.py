@@ -1,4 +1,4 @@
-"""``runlab biped run``, ``runlab biped sweep`` and ``runlab biped robustness``."""
+"""``runlab biped run``, ``sweep``, ``robustness`` and ``mjcf``."""
 
 from __future__ import annotations
 
@@ -35,7 +35,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         else:  # the motor's stall torque scaled so that the joint's equals the cap
             gear = ActuatorParams().gear_ratio
             actuators = ActuatorParams(peak_torque=cap, motor_stall_torque=cap / gear)
-    sim = SimOptions(update_on_event=args.control == "ideal", actuators=actuators)
+    if args.plant == "mujoco" and args.control == "ideal":
+        raise InvalidParameter("--control", "ideal", "'strict' with --plant mujoco (MuJoCo's "
+                               "contacts are seen at ticks)")  # fmt: skip
+    sim = SimOptions(update_on_event=args.control == "ideal", actuators=actuators,
+                     plant=args.plant)
     cfg = biped_run.BipedRunConfig(
         speed=args.speed, apex_height=args.apex_height, steps=args.steps,
         schedule=args.schedule, robot=BipedParams(link_mass=args.link_mass),
@@ -94,7 +98,7 @@ def _cmd_robustness(args: argparse.Namespace) -> int:
 
     cfg = robustness.RobustnessConfig(
         disturbance=args.disturbance, magnitude=args.magnitude, seeds=args.seeds,
-        steps=args.steps, controller=args.controller, speed=args.speed,
+        steps=args.steps, controller=args.controller, speed=args.speed, plant=args.plant,
     )  # fmt: skip
     with progress(cfg.seeds, "robustness seeds", not args.json) as update:
         result = robustness.run(cfg, progress=update)
@@ -107,6 +111,27 @@ def _cmd_robustness(args: argparse.Namespace) -> int:
             print(f"  seed {x['seed']}: {x['steps_completed']} strides, {state}, "
                   f"largest pitch {x['max_pitch_deg']:.2f} deg")  # fmt: skip
         print(f"  {summary['survived']} of {summary['seeds']} survived")
+    return 0
+
+
+PLANT_HELP = ("the simulated plant: runlab's rigid-body hybrid model, or the same robot in "
+              "MuJoCo (soft contact with friction, contacts seen at ticks; strict control "
+              "only) [default: runlab]")
+
+
+def _cmd_mjcf(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from runlab.biped import BipedParams
+    from runlab.biped.mjcf import mjcf_xml
+    from runlab.errors import InvalidParameter
+
+    path = Path(args.out)
+    if path.is_dir() or not path.parent.is_dir():
+        raise InvalidParameter("--out", args.out, "a file path in an existing directory")
+    xml = mjcf_xml(BipedParams(link_mass=args.link_mass))
+    path.write_text(xml)
+    print(path)
     return 0
 
 
@@ -149,9 +174,8 @@ def add_commands(sub) -> None:
     run.add_argument("--torque-limit", type=finite("--torque-limit"), metavar="NM",
                      help="joint peak and stall torque [N m] (implies --actuators atrias "
                      "with that cap)")  # fmt: skip
-    run.add_argument("--plant", choices=["runlab"], default="runlab",
-                     help="the simulated plant: runlab's rigid-body model (a MuJoCo plant "
-                     "is not built yet) [default: runlab]")  # fmt: skip
+    run.add_argument("--plant", choices=["runlab", "mujoco"], default="runlab",
+                     help=PLANT_HELP)
     add_output_args(run)
     run.add_argument("--animate", metavar="FILE.gif", help="write a stick-figure animation")
 
@@ -197,4 +221,13 @@ def add_commands(sub) -> None:
         ("--speed", "speed", "target apex speed"),
     ):  # fmt: skip
         param_flag(rb, flag, RobustnessConfig, name, text)
+    rb.add_argument("--plant", choices=["runlab", "mujoco"], default="runlab", help=PLANT_HELP)
     add_output_args(rb)
+
+    mj = command(bsub, "mjcf", "write the MuJoCo model (MJCF) of the biped", _cmd_mjcf,
+                 "Write the MJCF that the MuJoCo plant loads, generated from the biped's "
+                 "parameters: a planar root, parallelogram legs closed by equality "
+                 "constraints, point-like feet with soft contact and friction, and motors "
+                 "on the four hip joints.")  # fmt: skip
+    mj.add_argument("--out", required=True, metavar="FILE.xml", help="where to write it")
+    param_flag(mj, "--link-mass", BipedParams, "link_mass", "mass of each of the 8 leg links")

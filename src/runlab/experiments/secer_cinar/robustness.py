@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from runlab.biped.coordinates import TH
+from runlab.biped.options import PLANTS
 from runlab.biped.params import BipedParams
 from runlab.errors import InvalidParameter
 from runlab.experiments.result import Result
@@ -70,6 +71,8 @@ class RobustnessConfig:
         Constant apex target [m/s], [m].
     robot : BipedParams
         The plant.
+    plant : str
+        ``"runlab"`` or ``"mujoco"`` (:class:`~runlab.biped.options.SimOptions`).
     """
 
     disturbance: str = choice_param("model-error", DISTURBANCES)
@@ -80,6 +83,7 @@ class RobustnessConfig:
     speed: float = param(2.0, unit="m/s", lo=0.0, hi=6.0)
     apex_height: float = param(0.8, unit="m", lo=0.3, hi=2.0)
     robot: BipedParams = field(default_factory=BipedParams)
+    plant: str = choice_param("runlab", PLANTS)
 
     def __post_init__(self) -> None:
         validate(self)
@@ -106,11 +110,12 @@ def model_error(robot: BipedParams, magnitude: float, seed: int) -> BipedParams:
 def _run(cfg: RobustnessConfig, model: BipedParams, options=None):
     """One run of ``cfg``'s controller, built on ``model``, on the nominal plant."""
     from runlab import biped
-    from runlab.biped import PlanarBiped
+    from runlab.biped import PlanarBiped, SimOptions
     from runlab.biped.run import default_controller
     from runlab.biped.tslip_vppc import tslip_vppc_controller
     from runlab.slip.params import ApexState
 
+    options = dataclasses.replace(options or SimOptions(), plant=cfg.plant)
     targets = [ApexState(cfg.apex_height, cfg.speed)] * cfg.steps
     build = default_controller if cfg.controller == "momentum" else tslip_vppc_controller
     ctrl = build(PlanarBiped(model), targets)
@@ -133,7 +138,7 @@ def run_one(cfg: RobustnessConfig, seed: int) -> dict:
     elif cfg.disturbance == "push":
         k, impulse, phase = push(cfg.steps, cfg.magnitude, seed)
         apexes = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps,
-                                 cfg.robot)  # fmt: skip
+                                 cfg.robot, cfg.plant)  # fmt: skip
         t = apexes[k][0] + phase * (apexes[k + 1][0] - apexes[k][0])
         r = _run(cfg, cfg.robot, SimOptions(push_time=t, push_impulse=impulse))
         extra = {"push_stride": k, "push_impulse_Ns": impulse, "push_time_s": t}
@@ -142,7 +147,7 @@ def run_one(cfg: RobustnessConfig, seed: int) -> dict:
     else:
         k, height = ground_step(cfg.steps, cfg.magnitude, seed)
         x = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps,
-                            cfg.robot)[k][1]  # fmt: skip
+                            cfg.robot, cfg.plant)[k][1]  # fmt: skip
         r = _run(cfg, cfg.robot, SimOptions(ground_step_x=x, ground_step_height=height))
         extra = {"step_stride": k, "step_height_m": height, "step_x_m": x}
     return {
@@ -171,10 +176,11 @@ def push(steps: int, magnitude: float, seed: int) -> tuple[int, float, float]:
 
 @functools.lru_cache(maxsize=8)
 def _nominal_apexes(controller: str, speed: float, apex_height: float, steps: int,
-                    robot: BipedParams) -> tuple[tuple[float, float], ...]:  # fmt: skip
+                    robot: BipedParams,
+                    plant: str = "runlab") -> tuple[tuple[float, float], ...]:  # fmt: skip
     """Time [s] and COM ``x`` [m] at each apex of the undisturbed run."""
     cfg = RobustnessConfig(controller=controller, speed=speed, apex_height=apex_height,
-                           steps=steps, robot=robot)  # fmt: skip
+                           steps=steps, robot=robot, plant=plant)  # fmt: skip
     return tuple((float(a["t"]), float(a["com"][0])) for a in _run(cfg, robot).apexes())
 
 
@@ -188,7 +194,8 @@ def run(cfg: RobustnessConfig, progress: Callable[[int], None] | None = None) ->
     summary = {
         "disturbance": cfg.disturbance, "magnitude": cfg.magnitude,
         "controller": cfg.controller, "speed_m_per_s": cfg.speed, "steps": cfg.steps,
-        "runs": runs, "survived": sum(1 for x in runs if not x["fell"]), "seeds": cfg.seeds,
+        "plant": cfg.plant, "runs": runs, "survived": sum(1 for x in runs if not x["fell"]),
+        "seeds": cfg.seeds,
     }  # fmt: skip
     return Result(cfg, runs, summary)
 
