@@ -190,3 +190,9 @@ def test_plant_comparison_fast():
         assert (r["max_penetration_m"] > 0.0) == (r["plant"] == "mujoco")
     text = plant_compare.table(res.summary)
     assert text.count("\n") == 1 + 2  # header, rule, one line per controller
+
+
+def test_mujoco_biped_is_a_sampled_plant():
+    from runlab.hybrid.protocols import SampledPlant
+
+    assert isinstance(MujocoBiped(), SampledPlant)

@@ -26,7 +26,7 @@ _EXPORTS = {
     "default_controller": "runlab.biped.run",
     "initial_state": "runlab.biped.run",
     "run": "runlab.biped.run",
-    "BipedResult": "runlab.biped.simulate",
+    "BipedResult": "runlab.biped.result",
     "SimOptions": "runlab.biped.options",
     "simulate": "runlab.biped.simulate",
 }

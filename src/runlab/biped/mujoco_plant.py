@@ -42,6 +42,7 @@ from runlab.biped.mjcf import JOINTS, MujocoParams, mjcf_xml
 from runlab.biped.model import LEG_JOINTS, PlanarBiped, check_state
 from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
+from runlab.biped.result import BipedResult, checked_torque
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.hybrid.failure import Failure
 from runlab.hybrid.protocols import Controller
@@ -255,7 +256,6 @@ def simulate_mujoco(
         [m] (the stance foot's slip from where it landed).
     """
     from runlab.biped.saturation import saturate
-    from runlab.biped.simulate import BipedResult, checked_torque
 
     opt = options or SimOptions()
     settings = settings or MujocoParams()

@@ -17,6 +17,7 @@ _EXPORTS = {
     "HasFailure": "runlab.hybrid.failure",
     "Controller": "runlab.hybrid.protocols",
     "Plant": "runlab.hybrid.protocols",
+    "SampledPlant": "runlab.hybrid.protocols",
     "StepPlanner": "runlab.hybrid.protocols",
     "StridePlan": "runlab.hybrid.protocols",
 }

@@ -7,7 +7,8 @@
   (dead-beat SLIP with momentum-based foot placement, TSLIP-VPPC, ...).
 - A :class:`Controller` decides actuator commands from the measured state and the contact
   mode; it never integrates the plant.
-- A :class:`Plant` integrates the physics over one control period under held commands.
+- A :class:`Plant` integrates the physics over one control period under held commands;
+  a :class:`SampledPlant` is another engine stepped tick by tick (MuJoCo).
 
 The same controller then runs on runlab's plant, on another engine or from a user's loop.
 """
@@ -74,3 +75,16 @@ class Plant(Protocol):
             mode: int) -> tuple[np.ndarray, np.ndarray]: ...  # fmt: skip
 
     def events(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, mode: int) -> np.ndarray: ...
+
+
+@runtime_checkable
+class SampledPlant(Protocol):
+    """A plant stepped by another engine, tick by tick (MuJoCo:
+    :class:`runlab.biped.mujoco_plant.MujocoBiped`): the state is read in runlab's
+    coordinates, the commands are held for ``n`` of the engine's own steps."""
+
+    def set_state(self, q: np.ndarray, v: np.ndarray) -> None: ...
+
+    def state(self) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def step(self, tau: np.ndarray, n: int, push_force: float = 0.0) -> None: ...
