@@ -110,3 +110,50 @@ def test_a_push_in_closed_loop_is_recorded_and_runs_in_python():
     flat = biped.run(ROBOT, TARGETS[:5]).sim
     n = np.searchsorted(a.t, t_rec)
     assert np.array_equal(a.q[:n], flat.q[:n]) and not np.array_equal(a.v[n], flat.v[n])
+
+
+class _Watch(biped.SlipEmbeddingController):
+    """The default controller, keeping the measured state at each touchdown."""
+
+    def notify(self, event, t, q, v, leg):
+        super().notify(event, t, q, v, leg)
+        if event == "touchdown":
+            self.seen.append((t, q.copy(), v.copy(), self._slip_com(t)))
+
+
+def _watched():
+    from runlab.biped.run import default_controller
+
+    ctrl = default_controller(ROBOT, TARGETS)
+    ctrl.__class__ = _Watch
+    ctrl.seen = []
+    return ctrl
+
+
+@pytest.mark.parametrize("height", [0.05, -0.05])
+def test_an_unforeseen_5cm_step_re_plans_the_stance_from_the_measured_touchdown(height):
+    x = _step_x()
+    opt = SimOptions(ground_step_x=x, ground_step_height=height)
+    ctrl = _watched()
+    r = biped.run(ROBOT, TARGETS, controller=ctrl, options=opt)
+    assert not r.fell, r.failure
+    assert max(abs(a["q"][2]) for a in r.apexes()) < np.radians(10.0)
+    # Exactly one re-plan, at the first touchdown on the new level, and the new stance
+    # starts at the measured COM position and velocity.
+    replans = r.sim.records["replan"]
+    assert len(replans) == 1
+    t_td, q, v, (c, cv, _) = next(s for s in ctrl.seen if s[0] == replans[0][0])
+    assert min(abs(ROBOT.foot_position(q, leg)[1] - height) for leg in (0, 1)) < 1e-9
+    np.testing.assert_allclose(c, ROBOT.com(q), atol=1e-9)
+    np.testing.assert_allclose(cv, ROBOT.com_velocity(q, v), atol=1e-9)
+
+
+def test_without_the_re_plan_a_5cm_step_fells_it_and_flat_ground_never_re_plans():
+    from runlab.biped import ControllerParams
+
+    x = _step_x()
+    opt = SimOptions(ground_step_x=x, ground_step_height=-0.05)
+    r = biped.run(ROBOT, TARGETS, controller=ControllerParams(replan=False), options=opt)
+    assert r.fell and r.failure.reason == "pitch_limit"
+    flat = biped.run(ROBOT, TARGETS)
+    assert not flat.fell and flat.sim.records["replan"] == []

@@ -146,9 +146,9 @@ def test_without_the_contact_aided_estimate_the_biped_falls():
     :func:`test_the_biped_runs_in_mujoco`)."""
     robot = PlanarBiped()
     opt = SimOptions(plant="mujoco", mujoco=MujocoParams(contact_aided=False))
-    r = run(robot, [ApexState(0.8, 0.0)] * 6, options=opt)
+    r = run(robot, [ApexState(0.8, 0.0)] * 10, options=opt)
     assert r.fell
-    assert run(robot, [ApexState(0.8, 0.0)] * 6, options=SimOptions(plant="mujoco")).fell is False
+    assert run(robot, [ApexState(0.8, 0.0)] * 10, options=SimOptions(plant="mujoco")).fell is False
 
 
 def test_cli_writes_the_mjcf(tmp_path):

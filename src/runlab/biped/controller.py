@@ -39,6 +39,7 @@ the simulator passes to :meth:`SlipEmbeddingController.start`.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -53,11 +54,17 @@ from runlab.biped.dynamics import FLIGHT, Backend, BipedDynamics
 from runlab.biped.landing import landing_guard
 from runlab.biped.model import TH, PlanarBiped
 from runlab.biped.osc import osc_affine
-from runlab.biped.planners import MeasuredState, ballistic
+from runlab.biped.planners import MeasuredState, SlipStride, ballistic
 from runlab.biped.priority import limited_solve
 from runlab.biped.trajectories import Blend, Quintic, SwingPath
-from runlab.errors import StepFailure
+from runlab.errors import RunlabError, StepFailure
 from runlab.hybrid.protocols import StepPlanner, StridePlan
+from runlab.slip.options import StanceOptions
+from runlab.slip.params import ApexState
+from runlab.slip.return_map import simulate_step
+from runlab.tslip import TslipApex
+from runlab.tslip import simulate_step as tslip_step
+from runlab.tslip.model import hip_state
 
 Record = Callable[[str, Any], None]
 
@@ -252,6 +259,53 @@ class SlipEmbeddingController:
                 hi = mid
         return t - plan.t0 - 0.5 * (lo + hi)
 
+    def _replan_stance(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
+        """At a touchdown far from the plan's (``replan_height``, ``replan_time``), replace the stride's
+        stance by the SLIP stance from the measured state: the virtual apex whose
+        ballistic fall meets the measured COM position and velocity, the leg's touchdown
+        length as the SLIP's rest length, the measured leg angle and the stride's damping.
+        A stance that joined the old plan at the measured height would start from a COM
+        ahead of or behind it and with another velocity, which the task feedback corrects
+        with large forces that pitch the trunk."""
+        plan = self._plan
+        if not self.p.replan or not hasattr(plan, "step"):
+            return
+        r = self.robot
+        c, cv = r.com(q), r.com_velocity(q, v)
+        planned = float(plan.com_state_at(plan.t_touchdown)[0][1]) + self._ground
+        late = t - (plan.t0 + plan.t_touchdown)
+        if cv[1] >= 0.0:
+            return
+        g = plan.step.params.gravity
+        foot = self._stance_foot
+        x0 = float(c[0] + cv[0] * cv[1] / g)  # the virtual apex, -cv_y / g before
+        height = float(c[1] - self._ground) + 0.5 * cv[1] ** 2 / g
+        try:
+            if isinstance(plan, SlipStride):
+                rel = c - foot
+                length, angle = float(np.hypot(*rel)), float(np.arctan2(rel[1], -rel[0]))
+                slip = dataclasses.replace(plan.step.params, rest_length=length)
+                step = simulate_step(slip, ApexState(height, float(cv[0])),
+                                     plan.command.damping, angle, x0=x0)  # fmt: skip
+                new = dataclasses.replace(plan, step=step, t0=t - step.t_touchdown,
+                                          foot_offset=float(foot[0]) - step.foot_x)  # fmt: skip
+            else:  # TSLIP-VPPC: the template's hip, below the COM, touches down
+                tp = plan.step.params
+                th, w = float(q[TH]), float(v[TH])
+                hx, hy, _, _ = hip_state(c[0], c[1], th, cv[0], cv[1], w, tp.hip_offset)
+                rel = np.array([hx, hy]) - foot
+                length, angle = float(np.hypot(*rel)), float(np.arctan2(rel[1], -rel[0]))
+                apex = TslipApex(height, float(cv[0]), th + w * cv[1] / g, w)
+                cmd = dataclasses.replace(plan.command.command(), touchdown_angle=angle)
+                step = tslip_step(dataclasses.replace(tp, rest_length=length), apex, cmd,
+                                  x0=x0, options=StanceOptions(allow_reversal=True))  # fmt: skip
+                new = dataclasses.replace(plan, step=step, t0=t - step.t_touchdown)
+        except RunlabError:
+            return  # no template stance from here: keep joining the old plan
+        self._plan = new
+        self._td_shift = 0.0
+        self._record("replan", (t, float(c[1] - planned), late))
+
     def _load_end(self) -> float:
         """Plan time of mid-stance [s], where the loading half of stance ends."""
         plan = self._plan
@@ -321,8 +375,10 @@ class SlipEmbeddingController:
             if leg != self.primary:
                 self.primary = leg  # the other foot landed first: it becomes the stance leg
             self._stance_foot = r.foot_position(q, leg)
-            self._ground = float(self._stance_foot[1])
+            ground, self._ground = self._ground, float(self._stance_foot[1])
             self._td_shift = self._touchdown_shift(t, float(r.com(q)[1]))
+            if abs(self._ground - ground) > self.p.replan_height:
+                self._replan_stance(t, q, v)
             self._record("foot_error", float(self._stance_foot[0] - self._plan.foot_x))
             if self._apex_pending:  # touchdown before the apex tick: apply the apex update now
                 self._apex_update(t, q, v)

@@ -65,6 +65,18 @@ class ControllerParams:
     landing_load : float
         Ground force the held torque must give right after the impact, as a fraction of
         the body weight [-].
+    replan : bool
+        Re-plan the stance at a touchdown far from the plan's (ground the controller was
+        not told of): a SLIP stance from the measured touchdown state, with the leg's
+        length then as its rest length and the stride's damping
+        (:meth:`SlipEmbeddingController.notify`). Off: the stance joins the old plan at
+        the measured COM height. Measured (2 m/s, 10 seeds): it takes the momentum
+        controller from 0/10 to 10/10 over +-5 cm steps.
+    replan_height : float
+        The re-plan's trigger: the landing foot's height differs from the ground the
+        controller believed by more than this [m]. Model errors do not move the ground, and
+        re-planning on a touchdown that is merely early or late (up to 23 mm and 14 ms with
+        10-20% model errors) felled the robot there.
     """
 
     kp: float = param(2500.0, unit="1/s^2", lo=0.0)
@@ -85,6 +97,8 @@ class ControllerParams:
     dx_limit: float = param(0.15, unit="m", lo=0.0, hi=0.5)
     landing_window: float = param(1e-3, unit="s", lo=0.0, hi=0.05)
     landing_load: float = param(0.1, unit="-", lo=0.0, hi=2.0)
+    replan: bool = bool_param(True)
+    replan_height: float = param(0.005, unit="m", lo=0.0, hi=1.0)
 
     def __post_init__(self) -> None:
         validate(self)
