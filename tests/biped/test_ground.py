@@ -142,7 +142,7 @@ def test_an_unforeseen_5cm_step_re_plans_the_stance_from_the_measured_touchdown(
     # starts at the measured COM position and velocity.
     replans = r.sim.records["replan"]
     assert len(replans) == 1
-    t_td, q, v, (c, cv, _) = next(s for s in ctrl.seen if s[0] == replans[0][0])
+    _, q, v, (c, cv, _) = next(s for s in ctrl.seen if s[0] == replans[0][0])
     assert min(abs(ROBOT.foot_position(q, leg)[1] - height) for leg in (0, 1)) < 1e-9
     np.testing.assert_allclose(c, ROBOT.com(q), atol=1e-9)
     np.testing.assert_allclose(cv, ROBOT.com_velocity(q, v), atol=1e-9)

@@ -110,3 +110,28 @@ def test_push_study_short():
         k, impulse, phase = rb.push(12, 5.0, x["seed"])
         assert (x["push_stride"], x["push_impulse_Ns"]) == (k, impulse) and 0 <= phase < 1
         assert x["steps_completed"] >= k
+
+
+def test_survival_figure_has_a_bar_per_case_and_controller():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    sums = [rb.run(rb.RobustnessConfig(disturbance=d, magnitude=m, seeds=1, steps=2,
+                                       controller=c)).summary
+            for c in ("momentum", "tslip-vppc") for d, m in (("model-error", 0.1),
+                                                             ("ground-step", 0.01))]  # fmt: skip
+    fig = rb.survival_figure(sums)
+    ax = fig.axes[0]
+    assert len(ax.patches) == 4
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["model-error\n0.1",
+                                                            "ground-step\n0.01 m"]
+    assert sorted(p.get_height() for p in ax.patches) == sorted(s["survived"] for s in sums)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", ["momentum", "tslip-vppc"])
+def test_ground_step_5cm_study_full(controller):
+    """Issue 11's target: +-5 cm unforeseen steps survived in at least 9 of 10 seeds."""
+    s = rb.run(rb.RobustnessConfig(disturbance="ground-step", magnitude=0.05,
+                                   controller=controller)).summary  # fmt: skip
+    assert s["survived"] >= 9, s["runs"]

@@ -23,7 +23,10 @@ Tasks (Eq. 14): ``w = [r_COM - r_f1; r_COM - r_f2]``, primary leg first.
   the stance joins the plan at the plan time whose COM height is the measured one
   (between the apex and mid-stance), not at the planned touchdown time, so an early or late
   touchdown starts the stance where the COM really is; the stance foot's height becomes the
-  believed ground level, and the next strides are planned above it. A foot that has not
+  believed ground level, and the next strides are planned above it. When that level moved
+  (a step), the stance is re-planned from the measured touchdown state
+  (:meth:`SlipEmbeddingController._replan_stance`, ``ControllerParams.replan``). A foot that
+  has not
   landed by the planned time keeps its leg vector and extends at ``land_speed``, falling
   with the body onto lower ground. Under a strict hold the landing guard
   (:mod:`runlab.biped.landing`) loads the foot across the impact.
@@ -260,13 +263,17 @@ class SlipEmbeddingController:
         return t - plan.t0 - 0.5 * (lo + hi)
 
     def _replan_stance(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
-        """At a touchdown far from the plan's (``replan_height``, ``replan_time``), replace the stride's
-        stance by the SLIP stance from the measured state: the virtual apex whose
-        ballistic fall meets the measured COM position and velocity, the leg's touchdown
-        length as the SLIP's rest length, the measured leg angle and the stride's damping.
+        """Re-plan the stance at a touchdown on ground the controller did not expect
+        (:meth:`notify` calls it when the landing foot's height moved by more than
+        ``replan_height``): the template's stance from the measured state. That is the
+        stance from the virtual apex whose ballistic fall meets the measured COM position and
+        velocity (and, for TSLIP-VPPC, the trunk's pitch and rate), with the leg's touchdown
+        length as the rest length (COM to foot for the SLIP, the template's hip to foot for
+        the TSLIP), the measured leg angle and the stride's damping (and VPP).
+
         A stance that joined the old plan at the measured height would start from a COM
-        ahead of or behind it and with another velocity, which the task feedback corrects
-        with large forces that pitch the trunk."""
+        ahead of or behind the plan's and with another velocity, which the task feedback
+        corrects with large forces that pitch the trunk (42 deg at +-3 cm)."""
         plan = self._plan
         if not self.p.replan or not hasattr(plan, "step"):
             return

@@ -201,12 +201,13 @@ def add_commands(sub) -> None:
     rb = command(bsub, "robustness", "seeded runs under a disturbance: survival table and "
                  "figure", _cmd_robustness, "Run N seeded constant-target runs of the biped "
                  "under a disturbance the controller is not told about, and report for each "
-                 "seed the strides completed, whether it fell and the largest pitch. Built "
-                 "so far: model-error (the controller's trunk mass, trunk inertia and link "
-                 "mass each off by +-MAGNITUDE, a relative error, a random sign per seed) and "
-                 "ground-step (the ground steps by +-MAGNITUDE metres at a random "
+                 "seed the strides completed, whether it fell and the largest pitch. The "
+                 "disturbances: model-error (the controller's trunk mass, trunk inertia and "
+                 "link mass each off by +-MAGNITUDE, a relative error, a random sign per "
+                 "seed), ground-step (the ground steps by +-MAGNITUDE metres at a random "
                  "stride), push (an impulse of +-MAGNITUDE N s on the hip at a random "
-                 "moment), noise (sensor noise of MAGNITUDE rad on the joint angles and "
+                 "moment; in MuJoCo a one-tick pulse), noise (sensor noise of MAGNITUDE "
+                 "rad on the joint angles and "
                  "the pitch, 100x that in rad/s on their rates) and delay (the controller "
                  "sees the state MAGNITUDE ticks old).")  # fmt: skip
     for flag, name, text in (

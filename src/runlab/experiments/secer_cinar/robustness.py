@@ -1,6 +1,6 @@
 """Robustness study of the biped controllers: N seeded 50-stride runs under a disturbance.
 
-Built so far:
+The disturbances:
 
 - ``model-error``: the controller's model of the robot off from the plant's. Each seed
   draws, for the trunk mass, the trunk inertia and the leg links' mass, a sign; the
@@ -11,7 +11,8 @@ Built so far:
 - ``ground-step``: the plant's ground steps by ``+-magnitude`` [m] (a random sign) at a
   random stride ``k`` in ``[5, steps - 5]``: the edge is at the COM's ``x`` of the nominal
   run's ``k``-th apex, so the next touchdown lands on the new level. The controller is not
-  told (it plans for flat ground at height 0).
+  told: it planned for flat ground, and learns of the step when a foot lands on it
+  (``ControllerParams.replan``).
 - ``push``: a horizontal push on the hip of ``+-magnitude`` [N s] (a random sign), an
   impulse at a random phase of a random stride ``k`` in ``[5, steps - 5]`` (between the
   nominal run's ``k``-th and ``k+1``-th apexes).
@@ -21,7 +22,8 @@ Built so far:
 - ``delay``: the controller sees the state ``magnitude`` ticks old (an integer; the runs do
   not depend on the seed).
 
-A run survives when it completes every stride.
+A run survives when it completes every stride. ``plant="mujoco"`` runs every case in
+MuJoCo (:mod:`runlab.biped.mujoco_plant`), where a push is a one-tick force pulse.
 """
 
 from __future__ import annotations
@@ -219,3 +221,45 @@ def plot(result: Result) -> dict:
                  f"{result.summary['survived']}/{cfg.seeds} survived")  # fmt: skip
     fig.tight_layout()
     return {"seeds": fig}
+
+
+#: The unit of each disturbance's magnitude, for labels.
+UNITS = {"model-error": "", "ground-step": " m", "push": " N s", "noise": " rad",
+         "delay": " ticks"}  # fmt: skip
+
+
+def survival_figure(summaries: list[dict]):
+    """Survivors per case, one bar per controller, from :func:`run` summaries (any order).
+
+    Over each bar: the largest |pitch| of the survivors [deg]."""
+    import matplotlib.pyplot as plt
+
+    from runlab.viz.biped_plots import CONTROLLER_STYLE
+
+    cases = sorted({(s["disturbance"], s["magnitude"]) for s in summaries},
+                   key=lambda c: (DISTURBANCES.index(c[0]), c[1]))  # fmt: skip
+    names = [n for n in CONTROLLERS if any(s["controller"] == n for s in summaries)]
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.9 * len(cases) + 2), 3.8),
+                           layout="constrained")  # fmt: skip
+    width = 0.8 / max(len(names), 1)
+    for j, name in enumerate(names):
+        color, _, label = CONTROLLER_STYLE[name]
+        for i, case in enumerate(cases):
+            s = next((s for s in summaries if s["controller"] == name
+                      and (s["disturbance"], s["magnitude"]) == case), None)  # fmt: skip
+            if s is None:
+                continue
+            x = i + (j - (len(names) - 1) / 2) * width
+            ax.bar(x, s["survived"], width, color=color, label=label if i == 0 else None)
+            ok = [r["max_pitch_deg"] for r in s["runs"] if not r["fell"]]
+            if ok:
+                ax.text(x, s["survived"] + 0.1, f"{max(ok):.0f}", ha="center", fontsize=7)
+    ax.set_xticks(range(len(cases)),
+                  [f"{d}\n{m:g}{UNITS[d]}" for d, m in cases], fontsize=8)  # fmt: skip
+    seeds = max(s["seeds"] for s in summaries)
+    ax.set_ylim(0, 1.3 * seeds + 0.5)
+    ax.set_ylabel(f"survived (of {seeds} seeds)")
+    ax.legend(fontsize=8, loc="upper center", ncol=2)
+    ax.set_title("Robustness, 50 strides at 2 m/s (over a bar: largest pitch of the "
+                 "survivors [deg])", fontsize=10)
+    return fig
