@@ -52,8 +52,10 @@ def test_describe_range_text(field: str, text: str) -> None:
 
 
 def test_describe_range_of_library_schemas() -> None:
-    assert describe_range(_meta(SlipParams, "mass")) == "a finite number > 0 [kg]"
-    assert describe_range(_meta(SlipParams, "stiffness")) == "a finite number > 0 [N/m]"
+    assert (describe_range(_meta(SlipParams, "mass"))
+            == "a finite number >= 0.001 and <= 100000 [kg]")
+    assert (describe_range(_meta(SlipParams, "stiffness"))
+            == "a finite number >= 0.01 and <= 1e+09 [N/m]")
     assert describe_range(_meta(ApexState, "speed")) == "a finite number [m/s]"
     rtol = describe_range(_meta(StanceOptions, "rtol"))
     assert rtol == "a finite number >= 1e-14 and <= 0.001 [-]"

@@ -29,8 +29,11 @@ import numpy as np
 from runlab._jit import jit
 from runlab.bid.params import BIDParams
 from runlab.bid.poly import poly, quartic
-from runlab.bid.vertical import InfeasiblePlan, _finite
+from runlab.bid.vertical import InfeasiblePlan, _finite, _finite_plan
 from runlab.errors import InvalidParameter
+
+#: Most CMP evaluation times of the objective (Eqs. 21-27), as ``BIDParams.n_cmp``.
+MAX_CMP_TIMES = 10_000
 
 
 def horizontal_boundary_matrix(T_s: float, T_f: float) -> np.ndarray:
@@ -188,6 +191,8 @@ def plan_horizontal(
         ``p_chi`` meeting the five conditions of Eq. (19) and minimising the (discrete)
         mean-square CMP deviation, Eqs. (21)-(27), over the free parameter.
     """
+    if not isinstance(p, BIDParams):
+        raise TypeError(f"p must be a BIDParams, got {type(p).__name__}")
     vals = [_finite(k, v) for k, v in
             (("chi_td", chi_td), ("chidot_td", chidot_td), ("chi_td2_des", chi_td2_des),
              ("flight_time", flight_time))]  # fmt: skip
@@ -197,9 +202,15 @@ def plan_horizontal(
     if pz.shape != (5,) or not np.all(np.isfinite(pz)):
         raise InvalidParameter("pz", pz, "a finite array of shape (5,)")
     zf = p.z_floor if z_floor is None else _finite("z_floor", z_floor)
-    n = p.n_cmp if n is None else int(n)
-    if n < 2:
-        raise InvalidParameter("n", n, "an integer >= 2")
+    if n is None:
+        n = p.n_cmp
+    elif isinstance(n, bool) or not isinstance(n, int | np.integer):
+        if isinstance(n, str) or not isinstance(n, float | np.floating):
+            raise TypeError(f"n must be an integer, got {type(n).__name__}")
+        raise InvalidParameter("n", n, f"an integer in [2, {MAX_CMP_TIMES}]")
+    n = int(n)
+    if not 2 <= n <= MAX_CMP_TIMES:
+        raise InvalidParameter("n", n, f"an integer in [2, {MAX_CMP_TIMES}]")
     out = np.empty(6)
     status, _, _ = horizontal_coefficients(p.T_s, vals[3], vals[0], vals[1], vals[2], pz, zf,
                                            p.g, n, out)  # fmt: skip
@@ -209,5 +220,5 @@ def plan_horizontal(
             "the vertical plan's leg force is not positive inside the stance, so the CMP "
             "(Eq. 21) is undefined",
         )
-    return out
+    return _finite_plan(out, "horizontal")
 

@@ -45,13 +45,13 @@ class BIDParams:
         Floor height [m].
     """
 
-    m: float = param(50.0, unit="kg", lo=0.0, lo_open=True, source=_SEC4)
+    m: float = param(50.0, unit="kg", lo=1e-3, hi=1e5, source=_SEC4)
     dz_apex: float = param(1.1, unit="m", lo=0.0, lo_open=True, hi=100.0, source=_SEC4)
     dz_TD: float = param(1.0, unit="m", lo=0.0, lo_open=True, hi=100.0, source=_SEC4)
-    T_s: float = param(0.15, unit="s", lo=0.0, lo_open=True, hi=10.0, source=_SEC4)
+    T_s: float = param(0.15, unit="s", lo=1e-3, hi=10.0, source=_SEC4)
     dx_com_TD: float = param(0.06, unit="m", lo=0.0, hi=10.0, source=_SEC4)
     d_apex_TD_min: float = param(0.05, unit="m", lo=0.0, lo_open=True, hi=10.0, source=_SEC4)
-    g: float = param(9.81, unit="m/s^2", lo=0.0, lo_open=True, source="standard")
+    g: float = param(9.81, unit="m/s^2", lo=0.01, hi=1000.0, source="standard")
     n_cmp: float = param(10, unit="1", lo=2, hi=10_000, source="Englsberger et al., Sec. III-D")
     projection: bool = True
     z_floor: float = param(0.0, unit="m", lo=-1e6, hi=1e6, source="design choice")

@@ -83,11 +83,26 @@ def takeoff_state(T_s: float, pz: np.ndarray) -> tuple[float, float]:
     return poly(pz, T_s, 0), poly(pz, T_s, 1)
 
 
+#: Largest magnitude of a position [m], velocity [m/s] or time [s] the planners take; far
+#: beyond any running robot, and well inside the range where the polynomials stay finite.
+INPUT_LIMIT = 1e6
+
+
 def _finite(name: str, value: float) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
+        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
     v = float(value)
-    if not math.isfinite(v):
-        raise InvalidParameter(name, value, "a finite number")
+    if not (math.isfinite(v) and abs(v) <= INPUT_LIMIT):
+        raise InvalidParameter(name, value, f"a finite number within +-{INPUT_LIMIT:g}")
     return v
+
+
+def _finite_plan(out: np.ndarray, what: str) -> np.ndarray:
+    """``out``, or :class:`InfeasiblePlan` when a coefficient overflowed."""
+    if not np.all(np.isfinite(out)):
+        raise InfeasiblePlan(f"non_finite_{what}_plan", f"the {what} plan's coefficients are "
+                             f"not finite ({out.tolist()})")  # fmt: skip
+    return out
 
 
 def plan_vertical(p: BIDParams, z_td: float, zdot_td: float, z_floor: float | None = None):
@@ -116,6 +131,8 @@ def plan_vertical(p: BIDParams, z_td: float, zdot_td: float, z_floor: float | No
     InfeasiblePlan
         No plan reaches the apex height with a positive take-off velocity.
     """
+    if not isinstance(p, BIDParams):
+        raise TypeError(f"p must be a BIDParams, got {type(p).__name__}")
     z_td = _finite("z_td", z_td)
     zdot_td = _finite("zdot_td", zdot_td)
     zf = p.z_floor if z_floor is None else _finite("z_floor", z_floor)
@@ -126,4 +143,4 @@ def plan_vertical(p: BIDParams, z_td: float, zdot_td: float, z_floor: float | No
             f"no stance of {p.T_s:g} s from z_TD = {z_td:g} m, zdot_TD = {zdot_td:g} m/s "
             f"reaches the apex height {zf + p.dz_apex:g} m with a positive take-off velocity",
         )
-    return out
+    return _finite_plan(out, "vertical")

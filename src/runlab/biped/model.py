@@ -72,13 +72,23 @@ def _urdf_text() -> str:
     return resources.files("runlab.assets").joinpath("planar_biped.urdf").read_text()
 
 
+#: Largest magnitude of a state entry the model takes (positions [m], angles [rad] and
+#: rates): far beyond any motion, and well inside the range where ``v^2`` terms stay finite.
+STATE_LIMIT = 1e6
+
+
 def check_state(name: str, arr: np.ndarray, n: int = NQ) -> np.ndarray:
-    """A finite float vector of length ``n``, else :class:`InvalidParameter`."""
-    a = np.asarray(arr, dtype=float)
+    """A finite float vector of length ``n`` within +-:data:`STATE_LIMIT`, else
+    :class:`InvalidParameter`."""
+    try:
+        a = np.asarray(arr, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidParameter(name, f"{arr!r:.80}", "an array of numbers") from None
     if a.shape != (n,):
         raise InvalidParameter(name, f"array of shape {a.shape}", f"an array of shape ({n},)")
-    if not np.all(np.isfinite(a)):
-        raise InvalidParameter(name, a.tolist(), "finite in every entry")
+    if not (np.all(np.isfinite(a)) and np.all(np.abs(a) <= STATE_LIMIT)):
+        raise InvalidParameter(name, a.tolist(), f"finite and within +-{STATE_LIMIT:g} in "
+                               "every entry")  # fmt: skip
     return a
 
 

@@ -1,7 +1,9 @@
 """``runlab`` command-line interface: one module per command group, no logic.
 
 Errors from runlab (bad flags, invalid parameters, failed runs) print one line,
-``runlab: error: ...``, on stderr and exit with status 2; there is no traceback.
+``runlab: error: ...``, on stderr and exit with status 2; there is no traceback. Exit
+status: 0 done, 1 a run that failed physically, 2 bad input, 3 an internal error (a bug,
+also one line), 130 interrupted.
 """
 
 from __future__ import annotations
@@ -11,7 +13,14 @@ import sys
 from collections.abc import Sequence
 
 from runlab.cli import bid, biped, slip
-from runlab.cli.common import Parser, one_line, progress
+from runlab.cli.common import (
+    Parser,
+    check_animation_path,
+    check_figure_path,
+    one_line,
+    prepare_out,
+    progress,
+)
 from runlab.errors import RunlabError
 
 
@@ -31,9 +40,18 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
     return 0
 
 
+EXIT_CODES = ("exit status: 0 the run completed; 1 it ran but failed physically (the robot "
+              "fell, a target was unreachable); 2 bad input (a flag, a value or a file); "
+              "3 an internal error (a bug); 130 interrupted")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``runlab`` argument parser."""
-    ap = Parser(prog="runlab", description="runlab: model-based control of robotic running.")
+    from runlab import __version__
+
+    ap = Parser(prog="runlab", description="runlab: model-based control of robotic running.",
+                epilog=EXIT_CODES)
+    ap.add_argument("--version", action="version", version=f"runlab {__version__}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     demo = sub.add_parser("demo", help="the main job of 'make run': figures and summaries")
     demo.add_argument("--out", default="results", help="output folder [default: results]")
@@ -50,11 +68,20 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``runlab`` console script."""
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
     if getattr(args, "func", None) is None:
         parser.print_help()
         return 2
+    args._given = {a.split("=", 1)[0] for a in argv if a.startswith("--")}
     try:
+        # Output paths are checked (and the folder made) before any work starts.
+        if isinstance(getattr(args, "out", None), str):
+            prepare_out(args.out)
+        if getattr(args, "plot", None):
+            check_figure_path("--plot", args.plot)
+        if getattr(args, "animate", None):
+            check_animation_path("--animate", args.animate)
         return int(args.func(args))
     except RunlabError as err:
         sys.stderr.write(f"runlab: error: {one_line(err)}\n")
@@ -62,6 +89,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write("runlab: interrupted\n")
         return 130
+    except Exception as err:  # a bug: still one line, and a status of its own
+        sys.stderr.write(f"runlab: internal error: {type(err).__name__}: {one_line(err)} "
+                         "(a bug in runlab; please report it with the command line)\n")
+        return 3
 
 
 __all__ = ["build_parser", "main"]

@@ -7,9 +7,11 @@ import sys
 
 from runlab.cli.common import (
     add_output_args,
+    biped_line,
     command,
     emit,
     finite,
+    given,
     group,
     param_flag,
     progress,
@@ -25,6 +27,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from runlab.experiments.secer_cinar import biped_run, fig5_compare
 
     both = args.controller == "both"
+    if args.schedule == "transient":
+        for flag in ("--speed", "--apex-height"):
+            if given(args, flag):
+                raise InvalidParameter(flag, getattr(args, flag[2:].replace("-", "_")),
+                                       "left out with --schedule transient (Fig. 5 sets the "
+                                       "targets)")  # fmt: skip
     actuators = NO_LIMITS
     if args.actuators == "atrias" or args.torque_limit is not None:
         cap = args.torque_limit
@@ -61,6 +69,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         paths = biped_run.write(result, args.out, animate=args.animate)
         summaries = {cfg.strategy: result.summary}
     emit(result.summary, paths, args.json)
+    if not args.json:
+        for n, s in summaries.items():
+            print(biped_line(n, s))
     fell = [n for n, s in summaries.items() if s["fell"]]
     for n in fell:
         s = summaries[n]
@@ -89,6 +100,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             dev = "fell" if c["fell"] else f"{c['pitch_deviation_deg']:.4f} deg"
             print(f"  {c['controller']}: m_l {c['link_mass_kg']:g} kg, "
                   f"{c['speed_m_per_s']:g} m/s: {dev}")  # fmt: skip
+    fell = [c for c in summary["cells"] if c["fell"]]
+    if fell:
+        cells = ", ".join(f"{c['controller']} m_l {c['link_mass_kg']:g} kg {c['speed_m_per_s']:g} "
+                          f"m/s ({c['failure_reason']})" for c in fell)  # fmt: skip
+        sys.stderr.write(f"runlab: {len(fell)} of {len(summary['cells'])} cells fell: {cells}\n")
     return 0 if summary["all_completed"] else 1
 
 
@@ -126,9 +142,9 @@ def _cmd_mjcf(args: argparse.Namespace) -> int:
     from runlab.biped.mjcf import mjcf_xml
     from runlab.errors import InvalidParameter
 
-    path = Path(args.out)
+    path = Path(args.out_file)
     if path.is_dir() or not path.parent.is_dir():
-        raise InvalidParameter("--out", args.out, "a file path in an existing directory")
+        raise InvalidParameter("--out", args.out_file, "a file path in an existing directory")
     xml = mjcf_xml(BipedParams(link_mass=args.link_mass))
     path.write_text(xml)
     print(path)
@@ -230,5 +246,6 @@ def add_commands(sub) -> None:
                  "parameters: a planar root, parallelogram legs closed by equality "
                  "constraints, point-like feet with soft contact and friction, and motors "
                  "on the four hip joints.")  # fmt: skip
-    mj.add_argument("--out", required=True, metavar="FILE.xml", help="where to write it")
+    mj.add_argument("--out", dest="out_file", required=True, metavar="FILE.xml",
+                    help="where to write it")
     param_flag(mj, "--link-mass", BipedParams, "link_mass", "mass of each of the 8 leg links")

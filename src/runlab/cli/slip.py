@@ -11,12 +11,15 @@ from runlab.cli.common import (
     command,
     emit,
     finite,
+    given,
     group,
     integer,
     param_flag,
     progress,
 )
+from runlab.errors import InvalidParameter
 from runlab.slip.params import ApexState, SlipParams
+from runlab.slip.schedule import MAX_STEPS
 from runlab.units import DEG2RAD
 
 
@@ -35,6 +38,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from runlab.experiments.secer_cinar import slip_demo, slip_run
     from runlab.slip.schedule import constant
 
+    if args.schedule is not None:
+        for flag in ("--steps", "--height", "--speed"):
+            if given(args, flag):
+                raise InvalidParameter(flag, getattr(args, flag[2:]), "left out with --schedule "
+                                       "(the schedule sets the targets and their number)")
     p = _params(args)
     h0, v0 = slip_run.PRESET_START[args.model]
     start = ApexState(height=args.start_height if args.start_height is not None else h0,
@@ -61,6 +69,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
     else:
         paths = write_outputs(fig, summary, args.out, "slip_run")
     emit(summary, paths, args.json)
+    if not args.json:
+        done, want = summary["steps_completed"], summary["steps_requested"]
+        state = (f"stopped: {summary['failure_reason']}" if summary["failure_reason"]
+                 else "no fall")  # fmt: skip
+        print(f"slip: {done} of {want} steps, {state}; {summary['exact'].count(True)} exact "
+              f"dead-beat steps; largest apex errors "
+              f"{summary['max_abs_height_error_m']:.2e} m / "
+              f"{summary['max_abs_speed_error_m_per_s']:.2e} m/s; {summary['sim_time_s']:.2f} s "
+              f"simulated in {summary['wall_time_s']:.2f} s")  # fmt: skip
     inexact = summary["exact"].count(False)
     if inexact:
         sys.stderr.write(f"runlab: warning: {inexact} target(s) were unreachable; the closest "
@@ -127,8 +144,9 @@ def add_commands(sub) -> None:
                      help="initial apex speed [m/s] [default: 5.0 human, 0.0 robot]")  # fmt: skip
     run.add_argument("--height", type=finite("--height"), help="target apex height [m]")
     run.add_argument("--speed", type=finite("--speed"), help="target apex speed [m/s]")
-    run.add_argument("--steps", type=integer("--steps"), default=10,
-                     help="number of steps for a constant target [default: 10]")  # fmt: skip
+    run.add_argument("--steps", type=integer("--steps", 1, MAX_STEPS), default=10,
+                     help=f"number of steps for a constant target, at most {MAX_STEPS} "
+                     "[default: 10]")  # fmt: skip
     run.add_argument("--schedule", help="TOML schedule file, or 'transient' (Fig. 5)")
     add_output_args(run)
     run.add_argument("--no-plot", action="store_true", help="skip the figure")

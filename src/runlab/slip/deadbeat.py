@@ -34,7 +34,7 @@ from runlab.errors import InvalidParameter, UnreachableTarget
 from runlab.slip import _stance
 from runlab.slip.model import travel_direction
 from runlab.slip.options import DEFAULT_OPTIONS, StanceOptions
-from runlab.slip.params import ApexState, SlipParams
+from runlab.slip.params import ApexState, SlipParams, check_apex
 
 # Bounds of the dimensionless damping zeta = d / sqrt(k m) (critical damping is zeta = 2).
 ZETA_BOUNDS = (-4.0, 4.0)
@@ -337,8 +337,17 @@ def deadbeat_step(
     backward running) and ``l0 sin(a) <= y0``; the dimensionless damping
     ``d / sqrt(k m)`` stays in ``[-4, 4]``.
     """
-    if not (tol > 0 and math.isfinite(tol)):
+    if not isinstance(p, SlipParams):
+        raise TypeError(f"p must be a SlipParams, got {type(p).__name__}")
+    check_apex("apex", apex)
+    check_apex("target", target)
+    if isinstance(tol, bool) or not isinstance(tol, int | float) or not (
+            tol > 0 and math.isfinite(tol)):  # fmt: skip
         raise InvalidParameter("tol", tol, "a finite number > 0")
+    lowest = p.rest_length * math.sin(MIN_ANGLE)
+    if apex.height <= lowest:
+        raise InvalidParameter("apex.height", apex.height, f"above the lowest touchdown height "
+                               f"l0 sin({MIN_ANGLE}) = {lowest:.4g} [m]")  # fmt: skip
     if not options.allow_reversal and travel_direction(target.speed) != travel_direction(
         apex.speed
     ):

@@ -23,7 +23,7 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.errors import InvalidParameter
-from runlab.slip.params import ApexState, SlipParams
+from runlab.slip.params import ApexState, SlipParams, check_apex
 
 
 def paper_alpha(touchdown_angle: float) -> float:
@@ -147,7 +147,14 @@ def touchdown_height(p: SlipParams, touchdown_angle: float) -> float:
 
 
 def check_touchdown_angle(p: SlipParams, apex: ApexState, touchdown_angle: float) -> float:
-    """Validate a touchdown angle against the apex: ``0 < a < pi`` and ``l0 sin(a) <= y0``."""
+    """Validate a touchdown angle against the apex: ``0 < a < pi`` and ``l0 sin(a) <= y0``
+    (and the model and apex themselves: their types, the apex within the solvers' limits)."""
+    if not isinstance(p, SlipParams):
+        raise TypeError(f"p must be a SlipParams, got {type(p).__name__}")
+    check_apex("apex", apex)
+    if isinstance(touchdown_angle, bool) or not isinstance(touchdown_angle, int | float
+                                                           | np.floating | np.integer):
+        raise TypeError(f"touchdown_angle must be a number, got {type(touchdown_angle).__name__}")
     a = float(touchdown_angle)
     if not math.isfinite(a) or not (0.0 < a < math.pi):
         raise InvalidParameter("touchdown_angle", touchdown_angle, "in (0, pi) [rad]")

@@ -15,7 +15,27 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from runlab.errors import InvalidParameter
 from runlab.parameters import param, validate
+
+#: The spring-mass time scale ``sqrt(m / k)`` a SLIP may have [s].
+TIME_SCALE = (1e-4, 10.0)
+#: The relative stiffness ``k l0 / (m g)`` a SLIP may have (humans and robots: 10-30).
+RELATIVE_STIFFNESS = (0.1, 1e5)
+#: Largest apex height [m] and speed [m/s] the maps and solvers take as a start or target
+#: (far beyond any runner; past them the integrators' scales overflow).
+SOLVER_LIMITS = (1e3, 1e3)
+
+
+def check_apex(name: str, apex: object) -> ApexState:
+    """``apex`` as an :class:`ApexState` within :data:`SOLVER_LIMITS`: else TypeError (not
+    an ApexState) or :class:`InvalidParameter`."""
+    if not isinstance(apex, ApexState):
+        raise TypeError(f"{name} must be an ApexState, got {type(apex).__name__}")
+    if apex.height > SOLVER_LIMITS[0] or abs(apex.speed) > SOLVER_LIMITS[1]:
+        raise InvalidParameter(name, apex, f"a height <= {SOLVER_LIMITS[0]:g} m and a speed "
+                               f"within +-{SOLVER_LIMITS[1]:g} m/s")  # fmt: skip
+    return apex
 
 
 @dataclass(frozen=True)
@@ -38,18 +58,37 @@ class SlipParams:
     """
 
     mass: float = param(
-        80.0, unit="kg", lo=0.0, lo_open=True, source="human model (Seyfarth et al. 2002)"
+        80.0, unit="kg", lo=1e-3, hi=1e5, source="human model (Seyfarth et al. 2002)"
     )
     stiffness: float = param(
-        20_000.0, unit="N/m", lo=0.0, lo_open=True, source="human model (Seyfarth et al. 2002)"
+        20_000.0, unit="N/m", lo=1e-2, hi=1e9, source="human model (Seyfarth et al. 2002)"
     )
     rest_length: float = param(
-        1.0, unit="m", lo=0.0, lo_open=True, source="human model (Seyfarth et al. 2002)"
+        1.0, unit="m", lo=1e-3, hi=100.0, source="human model (Seyfarth et al. 2002)"
     )
-    gravity: float = param(9.81, unit="m/s^2", lo=0.0, lo_open=True, source="standard")
+    gravity: float = param(9.81, unit="m/s^2", lo=0.01, hi=1000.0, source="standard")
 
     def __post_init__(self) -> None:
         validate(self)
+        # Time scales a running SLIP can have; outside them the stance integrator's steps
+        # and the dead-beat search's scales lose meaning (a spring of 5e-324 N/m never
+        # returns, 1e300 N/m never leaves the first step).
+        ts = self.time_scale
+        if not TIME_SCALE[0] <= ts <= TIME_SCALE[1]:
+            raise InvalidParameter("SlipParams.stiffness", self.stiffness,
+                                   f"such that sqrt(m / k) is in [{TIME_SCALE[0]:g}, "
+                                   f"{TIME_SCALE[1]:g}] s (it is {ts:.3g} s)")  # fmt: skip
+        rel = self.relative_stiffness
+        if not RELATIVE_STIFFNESS[0] <= rel <= RELATIVE_STIFFNESS[1]:
+            raise InvalidParameter("SlipParams.stiffness", self.stiffness,
+                                   f"such that k l0 / (m g) is in [{RELATIVE_STIFFNESS[0]:g}, "
+                                   f"{RELATIVE_STIFFNESS[1]:g}] (it is {rel:.3g}: a leg that "
+                                   "cannot hold the body, or a rigid one)")  # fmt: skip
+
+    @property
+    def relative_stiffness(self) -> float:
+        """``k l0 / (m g)``: the spring force at full compression in body weights [-]."""
+        return self.stiffness * self.rest_length / (self.mass * self.gravity)
 
     @property
     def time_scale(self) -> float:

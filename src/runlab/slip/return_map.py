@@ -42,6 +42,9 @@ REASONS = {
 
 
 def _check_damping(damping: float) -> float:
+    if isinstance(damping, bool) or not isinstance(damping, int | float | np.floating
+                                                   | np.integer):
+        raise TypeError(f"damping must be a number, got {type(damping).__name__}")
     d = float(damping)
     if not math.isfinite(d):
         raise InvalidParameter("damping", damping, "a finite number [N s/m]")

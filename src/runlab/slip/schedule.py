@@ -31,19 +31,25 @@ def constant(target: ApexState, steps: int) -> list[ApexState]:
     return [target] * steps
 
 
+#: The most steps a schedule may hold (a run of that many takes minutes).
+MAX_STEPS = 10_000
+
+
 def _check_steps(name: str, steps: Any) -> int:
-    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
-        raise InvalidParameter(name, steps, "an integer >= 1")
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 1 <= steps <= MAX_STEPS:
+        raise InvalidParameter(name, steps, f"an integer in [1, {MAX_STEPS}]")
     return steps
 
 
 def from_segments(start: ApexState, segments: list[dict[str, Any]]) -> list[ApexState]:
     """Expand segments ``{steps, height, speed, ramp}`` into one target per step."""
-    if not segments:
-        raise InvalidParameter("segment", "[]", "at least one [[segment]] table")
+    if not isinstance(segments, list) or not segments:
+        raise InvalidParameter("segment", segments, "a list of [[segment]] tables, at least one")
     out: list[ApexState] = []
     prev = start
     for i, seg in enumerate(segments):
+        if not isinstance(seg, dict):
+            raise InvalidParameter(f"segment[{i}]", seg, "a table of steps, height, speed, ramp")
         unknown = set(seg) - {"steps", "height", "speed", "ramp"}
         if unknown:
             raise InvalidParameter(
@@ -56,7 +62,13 @@ def from_segments(start: ApexState, segments: list[dict[str, Any]]) -> list[Apex
             ) or not math.isfinite(seg[key]):
                 raise InvalidParameter(f"segment[{i}].{key}", seg.get(key), "a finite number")
         end = ApexState(height=float(seg["height"]), speed=float(seg["speed"]))
-        if seg.get("ramp", False):
+        ramp = seg.get("ramp", False)
+        if not isinstance(ramp, bool):
+            raise InvalidParameter(f"segment[{i}].ramp", ramp, "true or false")
+        if len(out) + n > MAX_STEPS:
+            raise InvalidParameter("segment", f"{len(out) + n} steps", f"at most {MAX_STEPS} "
+                                   "steps in all")  # fmt: skip
+        if ramp:
             for j in range(1, n + 1):
                 f = j / n
                 out.append(
@@ -75,15 +87,31 @@ def load_toml(path: str | Path, default_start: ApexState) -> tuple[ApexState, li
     """Read a schedule file; returns ``(start apex, targets)``."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise InvalidParameter("schedule", str(path), "an existing TOML file") from None
+    except IsADirectoryError:
+        raise InvalidParameter("schedule", str(path), "a TOML file, not a folder") from None
+    except UnicodeDecodeError:
+        raise InvalidParameter("schedule", str(path), "a UTF-8 text file") from None
+    except OSError as err:
+        raise InvalidParameter("schedule", str(path), f"a readable file ({err.strerror})") from None
     except tomllib.TOMLDecodeError as err:
         raise InvalidParameter("schedule", str(path), f"valid TOML ({err})") from None
+    unknown = set(data) - {"start", "segment"}
+    if unknown:
+        raise InvalidParameter("schedule", sorted(unknown), "top-level keys among start, segment")
     start = default_start
     if "start" in data:
         s = data["start"]
-        start = ApexState(height=s.get("height", start.height), speed=s.get("speed", start.speed))
+        if not isinstance(s, dict) or set(s) - {"height", "speed"}:
+            raise InvalidParameter("start", s, "a [start] table of height and speed")
+        for key in ("height", "speed"):
+            v = s.get(key, getattr(start, key))
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise InvalidParameter(f"start.{key}", v, "a number")
+        start = ApexState(height=float(s.get("height", start.height)),
+                          speed=float(s.get("speed", start.speed)))  # fmt: skip
     return start, from_segments(start, data.get("segment", []))
 
 

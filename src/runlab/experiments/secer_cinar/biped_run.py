@@ -58,7 +58,8 @@ class BipedRunConfig:
 
     speed: float = param(2.0, unit="m/s", source="Fig. 4 grid")
     apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True, source="Fig. 4")
-    steps: int = int_param(50, lo=1, source="Fig. 4-5: 50 strides")
+    steps: int = int_param(50, lo=1, hi=1000, source="Fig. 4-5: 50 strides",
+                           doc="at most 1000 (the time series take about 0.3 MB a stride)")
     schedule: str = choice_param("constant", ("constant", "transient"))
     robot: BipedParams = field(default_factory=BipedParams)
     controller: ControllerParams = field(default_factory=ControllerParams)
@@ -145,7 +146,10 @@ def summarize(cfg: BipedRunConfig, r: BipedRun, wall: float) -> dict:
     f = res.failure
     return {
         "config": {
-            "speed_m_per_s": cfg.speed, "apex_height_m": cfg.apex_height, "steps": cfg.steps,
+            # The transient sets its own targets (Fig. 5): no constant speed or height.
+            "speed_m_per_s": cfg.speed if cfg.schedule == "constant" else None,
+            "apex_height_m": cfg.apex_height if cfg.schedule == "constant" else None,
+            "steps": cfg.steps,
             "link_mass_kg": cfg.robot.link_mass, "trunk_control": cfg.controller.trunk_control,
             "schedule": cfg.schedule, "control_rate_hz": 1.0 / cfg.sim.dt,
             "eigenvalues": list(cfg.controller.eigenvalues), "controller": cfg.strategy,

@@ -44,6 +44,15 @@ class SlipRunConfig:
         validate(self)
         if not self.targets and self.schedule is None:
             raise InvalidParameter("targets", "()", "non-empty, or a schedule")
+        if self.schedule == "transient":
+            # Fig. 5 hops in place at its apexes (0.72-0.9 m): a vertical leg must touch
+            # down below them, or the stride tips forward and the speed reverses.
+            low = min(t.height for t in transient_fig5())
+            if self.params.rest_length >= low:
+                raise InvalidParameter("schedule", "transient", f"used with a leg shorter than "
+                                       f"its lowest apex, {low:g} m (l0 = "
+                                       f"{self.params.rest_length:g} m; the robot model has "
+                                       "0.65 m: --model robot)")  # fmt: skip
 
     def resolve(self) -> tuple[ApexState, list[ApexState]]:
         """The start apex and the targets, with a schedule read."""

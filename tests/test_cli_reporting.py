@@ -1,0 +1,175 @@
+"""The CLI tells the user what happened: summaries, version, exit codes, early path checks,
+conflicting flags and progress off a terminal (issue 12's reproducers, one test each)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from runlab import __version__
+from runlab.cli import build_parser, main
+
+
+def _one_error_line(err: str, *words: str) -> None:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("runlab: error:"), err
+    assert "Traceback" not in err
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"runlab {__version__}"
+
+
+def test_exit_codes_are_documented():
+    text = build_parser().format_help()
+    for code in ("0", "1", "2", "3", "130"):
+        assert f"{code} " in text
+    assert "bad input" in text and "failed physically" in text
+
+
+@pytest.mark.parametrize("make", ["file", "under_file", "under_dev_null"])
+def test_bad_out_fails_before_any_work(tmp_path, capsys, make):
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    out = {"file": f, "under_file": f / "x", "under_dev_null": "/dev/null/x"}[make]
+    rc = main(["slip", "run", "--steps", "1", "--out", str(out)])
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, "--out")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]
+
+
+@pytest.mark.parametrize("name", ["a.avi", "a.mp4"])
+def test_bad_animation_path_fails_before_the_run(tmp_path, capsys, monkeypatch, name):
+    from matplotlib import animation
+
+    monkeypatch.setattr(animation.writers, "is_available", lambda _: False)
+    rc = main(["biped", "run", "--steps", "1", "--out", str(tmp_path / "o"),
+               "--animate", str(tmp_path / name)])  # fmt: skip
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, "--animate", ".gif")
+    assert list((tmp_path / "o").iterdir()) == []
+
+
+def test_unknown_figure_format_fails_before_the_run(tmp_path, capsys):
+    rc = main(["bid", "run", "--scenario", "accelerate", "--fast", "--out", str(tmp_path),
+               "--plot", str(tmp_path / "x.xyz")])  # fmt: skip
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, "--plot", ".png")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(("cmd", "limit"), [(["slip", "run"], "10000"),
+                                            (["biped", "run"], "1000")])  # fmt: skip
+@pytest.mark.parametrize("steps", ["1000000", "99999999999999999999"])
+def test_step_counts_have_a_documented_maximum(capsys, cmd, limit, steps):
+    with pytest.raises(SystemExit) as info:
+        main([*cmd, "--steps", steps])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"[1, {limit}]" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("argv", [
+    ["slip", "run", "--schedule", "transient", "--steps", "3"],
+    ["slip", "run", "--schedule", "transient", "--speed", "3"],
+    ["biped", "run", "--schedule", "transient", "--speed", "3"],
+    ["biped", "run", "--schedule", "transient", "--apex-height", "1.0"],
+])  # fmt: skip
+def test_ignored_flags_are_an_error(tmp_path, capsys, argv):
+    rc = main([*argv, "--out", str(tmp_path)])
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, argv[-2], "left out")
+
+
+def test_biped_run_says_whether_it_fell(tmp_path, capsys):
+    assert main(["biped", "run", "--steps", "2", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "2 of 2 strides, no fall" in out and "largest apex pitch" in out
+    rc = main(["biped", "run", "--steps", "2", "--torque-limit", "600", "--out", str(tmp_path)])
+    assert rc == 1
+    captured = capsys.readouterr()
+    assert "FELL at t = " in captured.out
+    assert "fell after" in captured.err
+
+
+def test_slip_run_says_how_it_went(tmp_path, capsys):
+    assert main(["slip", "run", "--steps", "2", "--no-plot", "--out", str(tmp_path)]) == 0
+    assert "slip: 2 of 2 steps, no fall; 2 exact dead-beat steps" in capsys.readouterr().out
+
+
+def test_transient_summary_records_no_constant_speed(tmp_path, capsys):
+    assert main(["biped", "run", "--schedule", "transient", "--steps", "1", "--json",
+                 "--out", str(tmp_path)]) == 0  # fmt: skip
+    cfg = json.loads(capsys.readouterr().out)["config"]
+    assert cfg["speed_m_per_s"] is None and cfg["schedule"] == "transient"
+
+
+def test_sweep_that_fell_says_which_cells(tmp_path, capsys, monkeypatch):
+    from runlab.experiments.secer_cinar import fig4_sweep
+
+    real = fig4_sweep.run
+
+    def fallen(cfg, progress=None):
+        res = real(cfg, progress)
+        res.summary["cells"][0].update(fell=True, failure_reason="pitch_limit")
+        res.summary["all_completed"] = False
+        return res
+
+    monkeypatch.setattr(fig4_sweep, "run", fallen)
+    rc = main(["biped", "sweep", "--speeds", "0", "--link-masses", "0.5", "--steps", "2",
+               "--settle", "1", "--json", "--out", str(tmp_path)])  # fmt: skip
+    assert rc == 1
+    err = capsys.readouterr().err
+    assert "1 of 1 cells fell" in err and "pitch_limit" in err
+
+
+def test_progress_off_a_terminal_writes_lines(tmp_path, capsys):
+    assert main(["slip", "run", "--steps", "3", "--no-plot", "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "runlab: SLIP steps: 3/3 (100%)" in err
+
+
+def test_an_internal_error_is_one_line_with_status_3(tmp_path, capsys, monkeypatch):
+    from runlab.cli import slip
+
+    def broken(args):
+        raise ValueError("boom")
+
+    monkeypatch.setattr(slip, "_cmd_gait", broken)
+    rc = main(["slip", "gait"])
+    assert rc == 3
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "internal error: ValueError: boom" in err
+
+
+@pytest.mark.parametrize(("content", "word"), [
+    (b"start = 5\n", "start"),
+    (b"segment = 5\n", "segment"),
+    (b"[[segment]]\nsteps = 2\nheight = 1.0\nspeed = 5.0\nramp = \"yes\"\n", "ramp"),
+    (b"\xff\xfe\x00", "UTF-8"),
+    (b"[[segment]]\nsteps = 20000\nheight = 1.0\nspeed = 5.0\n", "steps"),
+])  # fmt: skip
+def test_malformed_schedule_files_are_one_line_errors(tmp_path, capsys, content, word):
+    f = tmp_path / "s.toml"
+    f.write_bytes(content)
+    rc = main(["slip", "run", "--schedule", str(f), "--out", str(tmp_path / "o")])
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, word)
+
+
+def test_a_folder_as_schedule_is_a_one_line_error(tmp_path, capsys):
+    assert main(["slip", "run", "--schedule", str(tmp_path), "--out", str(tmp_path)]) == 2
+    _one_error_line(capsys.readouterr().err, "not a folder")
+
+
+def test_the_transient_schedule_needs_a_short_leg(tmp_path, capsys):
+    assert main(["slip", "run", "--schedule", "transient", "--out", str(tmp_path)]) == 2
+    _one_error_line(capsys.readouterr().err, "--model robot")
+    assert main(["slip", "run", "--schedule", "transient", "--model", "robot", "--no-plot",
+                 "--json", "--out", str(tmp_path)]) == 0  # fmt: skip
