@@ -234,3 +234,18 @@ def default(cls: type, name: str) -> Any:
             if f.default_factory is not dataclasses.MISSING:
                 return f.default_factory()
     raise KeyError(name)
+
+
+def real(name: str, value: Any, lo: float = -math.inf, hi: float = math.inf) -> float:
+    """``value`` as a finite float in ``[lo, hi]``: ``TypeError`` when it is not a number
+    (a bool, a string, an array), :class:`InvalidParameter` naming ``name`` otherwise."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
+    v = float(value)
+    if not (math.isfinite(v) and lo <= v <= hi):
+        if lo == -math.inf and hi == math.inf:
+            allowed = "a finite number"
+        else:
+            allowed = f"a finite number in [{lo:g}, {hi:g}]"
+        raise InvalidParameter(name, value, allowed)
+    return v

@@ -198,7 +198,10 @@ def plan_horizontal(
              ("flight_time", flight_time))]  # fmt: skip
     if vals[3] < 0.0:
         raise InvalidParameter("flight_time", flight_time, ">= 0 [s]")
-    pz = np.ascontiguousarray(pz, dtype=float)
+    try:
+        pz = np.ascontiguousarray(pz, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"pz must be an array of 5 numbers, got {pz!r:.60}") from None
     if pz.shape != (5,) or not np.all(np.isfinite(pz)):
         raise InvalidParameter("pz", pz, "a finite array of shape (5,)")
     zf = p.z_floor if z_floor is None else _finite("z_floor", z_floor)

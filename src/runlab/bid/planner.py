@@ -265,10 +265,13 @@ def plan_preview(
     """
     from runlab.bid.vertical import InfeasiblePlan
 
-    pos = [_finite(f"pos[{i}]", v) for i, v in enumerate(pos)]
-    vel = [_finite(f"vel[{i}]", v) for i, v in enumerate(vel)]
-    nom = [_finite(f"nominal[{i}]", v) for i, v in enumerate(nominal)]
-    joy = [_finite(f"joystick[{i}]", v) for i, v in enumerate(joystick)]
+    if not isinstance(p, BIDParams):
+        raise TypeError(f"p must be a BIDParams, got {type(p).__name__}")
+    pos = [_finite(f"pos[{i}]", v) for i, v in enumerate(_sequence("pos", pos, 3))]
+    vel = [_finite(f"vel[{i}]", v) for i, v in enumerate(_sequence("vel", vel, 3))]
+    nom = [_finite(f"nominal[{i}]", v) for i, v in enumerate(_sequence("nominal", nominal, 2))]
+    joy = [_finite(f"joystick[{i}]", v)
+           for i, v in enumerate(_sequence("joystick", joystick, 3))]  # fmt: skip
     if side not in (1, -1):
         raise InvalidParameter("side", side, "+1 (left) or -1 (right)")
     pv = np.zeros(PV_SIZE)
@@ -281,4 +284,17 @@ def plan_preview(
         raise InfeasiblePlan(STATUS_REASONS[status],
                              f"{STATUS_MESSAGES[status]}: no preview plan from pos={pos}, "
                              f"vel={vel}")  # fmt: skip
+    if not np.all(np.isfinite(pv)):
+        raise InfeasiblePlan("non_finite_preview", f"the preview plan from pos={pos}, vel={vel} "
+                             "is not finite")  # fmt: skip
     return Preview.from_array(pv)
+
+
+def _sequence(name: str, value, n: int) -> list:
+    """``value`` as a list of ``n`` entries: TypeError for a scalar or a string,
+    :class:`InvalidParameter` for another length."""
+    if isinstance(value, str | bytes) or not hasattr(value, "__len__"):
+        raise TypeError(f"{name} must be a sequence of {n} numbers, got {type(value).__name__}")
+    if len(value) != n:
+        raise InvalidParameter(name, value, f"a sequence of {n} numbers")
+    return list(value)

@@ -59,6 +59,7 @@ from runlab.bid.plant import (
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.errors import InvalidParameter
 from runlab.hybrid.failure import Failure, HasFailure
+from runlab.parameters import real
 
 REASONS = {**STATUS_REASONS, **plant.STATUS_REASONS}
 MESSAGES = {**STATUS_MESSAGES, **plant.STATUS_MESSAGES}
@@ -355,6 +356,10 @@ def _failure(status: int, t: float, state: np.ndarray) -> Failure:
     return Failure(REASONS[status], message, float(t), state.copy())
 
 
+#: Longest simulated run [s] (an hour of running; the time series grow with it).
+MAX_DURATION = 3600.0
+
+
 def simulate(
     p: BIDParams | None = None,
     duration: float = 5.0,
@@ -403,8 +408,12 @@ def simulate(
         The time series up to the end or to the failure.
     """
     p = BIDParams() if p is None else p
-    if not (math.isfinite(duration) and duration > 0):
-        raise InvalidParameter("duration", duration, "a finite number > 0 [s]")
+    if not isinstance(p, BIDParams):
+        raise TypeError(f"p must be a BIDParams or None, got {type(p).__name__}")
+    duration = real("duration", duration, 0.0, MAX_DURATION)
+    dt = real("dt", dt, 1e-5, 0.05)
+    if not duration > 0:
+        raise InvalidParameter("duration", duration, f"in (0, {MAX_DURATION:g}] [s]")
     ctrl = BIDController(p, joystick, first_leg=first_leg, heading0=heading0, dt=dt,
                          touchdown_guard=touchdown_guard)  # fmt: skip
     pos0 = (0.0, 0.0, p.z_floor + p.dz_apex) if pos0 is None else pos0

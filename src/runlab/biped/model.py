@@ -29,6 +29,7 @@ import pinocchio as pin
 from runlab.biped.coordinates import A1, A2, B1, B2, LEG_JOINTS, NQ, TH, X, Y  # noqa: F401
 from runlab.biped.params import BipedParams
 from runlab.errors import InvalidParameter
+from runlab.parameters import real
 
 S = np.hstack([np.zeros((4, 3)), np.eye(4)])
 """Actuation selection matrix of Eq. (6): torques on ``a1, b1, a2, b2``."""
@@ -294,10 +295,12 @@ def standing_configuration(
     leg_length
         Hip-to-foot distance, in ``(0, 2 d_l)`` [m].
     """
+    if not isinstance(params, BipedParams):
+        raise TypeError(f"params must be a BipedParams, got {type(params).__name__}")
     dl = params.link_length
-    for name, val in (("hip_height", hip_height), ("x", x), ("pitch", pitch)):
-        if not np.isfinite(val):
-            raise InvalidParameter(name, val, "a finite number")
+    hip_height, x, pitch = (real(name, val, -STATE_LIMIT, STATE_LIMIT) for name, val in
+                            (("hip_height", hip_height), ("x", x), ("pitch", pitch)))  # fmt: skip
+    leg_length = real("leg_length", leg_length)
     if not (0.0 < leg_length < 2 * dl):
         raise InvalidParameter("leg_length", leg_length, f"in (0, {2 * dl:g}) [m]")
     phi = float(np.arccos(leg_length / (2 * dl)))

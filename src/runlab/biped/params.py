@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from runlab.errors import InvalidParameter
-from runlab.parameters import param, validate
+from runlab.parameters import param, real, validate
 
 ALUMINIUM_DENSITY = 2700.0  # [kg/m^3], Sec. V-A
 
@@ -17,6 +17,9 @@ def cylinder_link_inertia(mass: float, length: float, density: float = ALUMINIUM
     Sec. V-A: links are aluminium cylinders (``mu = 2700 kg/m^3``); with ``m = 0.5 kg``
     and ``d = 0.5 m`` this gives the nominal ``0.0104 ~ 0.01 kg m^2``. [kg m^2]
     """
+    mass = real("mass", mass, 1e-6, 1e6)
+    length = real("length", length, 1e-6, 100.0)
+    density = real("density", density, 1e-3, 1e6)
     return mass * (3.0 * mass / (math.pi * density * length) + length**2) / 12.0
 
 

@@ -28,12 +28,15 @@ from runlab.biped.simulate import BipedResult, SimOptions, simulate
 from runlab.errors import InvalidParameter
 from runlab.hybrid.failure import Failure
 from runlab.hybrid.protocols import Controller
+from runlab.parameters import real
 from runlab.slip.params import ApexState, SlipParams
 
 #: Time allowed per stride before a run is cut [s]; a stride lasts well under it.
 STRIDE_TIME_BOUND = 1.5
 #: Time allowed on top, for the first descent [s].
 START_TIME_BOUND = 2.0
+#: Most strides of one run (its time series take about 0.3 MB a stride).
+MAX_STRIDES = 1000
 
 
 def initial_state(robot: PlanarBiped, apex: ApexState,
@@ -53,7 +56,12 @@ def initial_state(robot: PlanarBiped, apex: ApexState,
     -------
     q, v : ndarray, shape (7,)
     """
+    if not isinstance(robot, PlanarBiped):
+        raise TypeError(f"robot must be a PlanarBiped, got {type(robot).__name__}")
+    if not isinstance(apex, ApexState):
+        raise TypeError(f"apex must be an ApexState, got {type(apex).__name__}")
     dl = robot.params.link_length
+    leg_length = real("leg_length", leg_length)
     if not (0.0 < leg_length < 2 * dl):
         raise InvalidParameter("leg_length", leg_length, f"in (0, {2 * dl:g}) [m]")
     q = np.zeros(7)
@@ -173,9 +181,22 @@ def run(
     BipedRun
         Never raises on a fall: see ``run.failure``.
     """
+    if not isinstance(robot, PlanarBiped):
+        raise TypeError(f"robot must be a PlanarBiped, got {type(robot).__name__}")
+    if isinstance(targets, str | bytes) or not hasattr(targets, "__iter__"):
+        raise TypeError(f"targets must be a sequence of ApexState, got {type(targets).__name__}")
     targets = list(targets)
     if not targets:
         raise InvalidParameter("targets", "[]", "a non-empty list of ApexState")
+    if len(targets) > MAX_STRIDES:
+        raise InvalidParameter("targets", f"{len(targets)} targets", f"at most {MAX_STRIDES}")
+    for k, tg in enumerate(targets):
+        if not isinstance(tg, ApexState):
+            raise TypeError(f"targets[{k}] must be an ApexState, got {type(tg).__name__}")
+    if start is not None and not isinstance(start, ApexState):
+        raise TypeError(f"start must be an ApexState or None, got {type(start).__name__}")
+    if options is not None and not isinstance(options, SimOptions):
+        raise TypeError(f"options must be a SimOptions or None, got {type(options).__name__}")
     opt = options or SimOptions()
     if controller is None or isinstance(controller, ControllerParams):
         controller = default_controller(robot, targets, controller, dynamics=opt.dynamics)

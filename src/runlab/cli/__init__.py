@@ -78,9 +78,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         # Output paths are checked (and the folder made) before any work starts.
         if isinstance(getattr(args, "out", None), str):
             prepare_out(args.out)
-        if getattr(args, "plot", None):
+        if getattr(args, "plot", None) is not None:
             check_figure_path("--plot", args.plot)
-        if getattr(args, "animate", None):
+        if getattr(args, "animate", None) is not None:
             check_animation_path("--animate", args.animate)
         return int(args.func(args))
     except RunlabError as err:

@@ -23,6 +23,7 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.errors import InvalidParameter
+from runlab.parameters import real
 from runlab.slip.params import ApexState, SlipParams, check_apex
 
 
@@ -34,12 +35,12 @@ def paper_alpha(touchdown_angle: float) -> float:
     This function and :func:`touchdown_angle_from_paper` are the one place where the
     two conventions meet.
     """
-    return math.pi - touchdown_angle
+    return math.pi - real("touchdown_angle", touchdown_angle)
 
 
 def touchdown_angle_from_paper(alpha_td: float) -> float:
     """Inverse of :func:`paper_alpha`."""
-    return math.pi - alpha_td
+    return math.pi - real("alpha_td", alpha_td)
 
 
 # --- compiled kernels: the one implementation of each formula ------------------------------

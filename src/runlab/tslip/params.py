@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from runlab.parameters import param, validate
+from runlab.parameters import param, real, validate
 
 
 @dataclass(frozen=True)
@@ -131,10 +131,10 @@ class VppCommand:
 
 def to_paper(pitch: float, vpp_angle: float = 0.0) -> tuple[float, float]:
     """The paper's clockwise ``(theta, theta_vpp)`` [rad] from runlab's ``(th, vpp_angle)``."""
-    return -pitch, -vpp_angle
+    return -real("pitch", pitch), -real("vpp_angle", vpp_angle)
 
 
 def from_paper(theta: float, theta_vpp: float = 0.0) -> tuple[float, float]:
     """runlab's counter-clockwise ``(th, vpp_angle)`` [rad] from the paper's clockwise
     ``(theta, theta_vpp)``."""
-    return -theta, -theta_vpp
+    return -real("theta", theta), -real("theta_vpp", theta_vpp)
