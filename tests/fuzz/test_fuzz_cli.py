@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import io
+import os
 from collections import Counter
 
 import pytest
@@ -21,6 +22,8 @@ from fuzz.harness import bounded, fuzz_settings
 from runlab.cli import build_parser, main
 
 CLI_SHORT, CLI_SLOW = 40, 1_000
+#: A file to append every command line to before it runs (FUZZ_LOG=path), to find a hang.
+LOG = os.environ.get("FUZZ_LOG")
 
 #: Flags prepended to keep a valid run short; the fuzzed ones follow and override them.
 BASE = {
@@ -64,6 +67,12 @@ _token = st.one_of(
 )  # fmt: skip
 
 
+#: Flags that set an amount of work, and their values: invalid ones, or small valid ones.
+COUNTS = {"seeds", "steps", "jobs", "settle"}
+COUNT_TOKENS = st.sampled_from(["0", "-1", "1", "2", "3", "x", "", "1.5", "1e3", "100000",
+                                "99999999999999999999", "nan"])
+
+
 def _flags(parser: argparse.ArgumentParser) -> list[argparse.Action]:
     return [a for a in parser._actions if a.option_strings and a.dest not in ("help",)]
 
@@ -81,6 +90,9 @@ def command_lines(draw, path):
         if action.dest in ("out", "plot", "animate", "out_file", "schedule"):
             argv += [flag, draw(st.sampled_from(["/dev/null/x", "a.xyz", "", "out.gif",
                                                  "transient", "."]))]  # fmt: skip
+            continue
+        if action.dest in COUNTS:  # valid ones small: a 1000-seed study is long, not a hang
+            argv += [flag, draw(COUNT_TOKENS)]
             continue
         if action.choices and draw(st.booleans()):
             argv += [flag, str(draw(st.sampled_from(sorted(map(str, action.choices)))))]
@@ -117,6 +129,9 @@ def _fuzz(path: tuple[str, ...], n: int, tmp_path) -> Counter:
                 COMMANDS[path].format_usage()) else [*path, *base, *extra]
         if path == ("biped", "mjcf"):
             argv = [*path, "--out", str(tmp_path / "m.xml"), *extra]
+        if LOG:  # the line being run, for a hang's post-mortem
+            with open(LOG, "a") as f:
+                f.write(" ".join(map(repr, argv)) + "\n")
         rc, err = _run(argv, tmp_path)
         assert rc in (0, 1, 2), (argv, rc, err)
         assert "Traceback" not in err, (argv, err)
