@@ -173,3 +173,17 @@ def test_the_transient_schedule_needs_a_short_leg(tmp_path, capsys):
     _one_error_line(capsys.readouterr().err, "--model robot")
     assert main(["slip", "run", "--schedule", "transient", "--model", "robot", "--no-plot",
                  "--json", "--out", str(tmp_path)]) == 0  # fmt: skip
+
+
+@pytest.mark.parametrize("argv", [
+    ["--start-height", "0.09"],
+    ["--stiffness", "5e-324"],
+    ["--mass", "1e-300"],
+    ["--mass", "1e308"],
+    ["--stiffness", "1e300"],
+    ["--gravity", "1e-300"],
+])  # fmt: skip
+def test_implausible_slip_values_are_one_line_errors(tmp_path, capsys, argv):
+    rc = main(["slip", "run", "--steps", "1", "--no-plot", "--out", str(tmp_path), *argv])
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err)
