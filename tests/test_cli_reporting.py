@@ -187,3 +187,8 @@ def test_implausible_slip_values_are_one_line_errors(tmp_path, capsys, argv):
     rc = main(["slip", "run", "--steps", "1", "--no-plot", "--out", str(tmp_path), *argv])
     assert rc == 2
     _one_error_line(capsys.readouterr().err)
+
+
+def test_slip_gait_refuses_an_overflowing_apex(capsys):
+    assert main(["slip", "gait", "--speed", "1e308"]) == 2
+    _one_error_line(capsys.readouterr().err, "--height/--speed")

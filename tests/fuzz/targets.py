@@ -5,8 +5,9 @@ Public: what ``runlab.slip``, ``runlab.tslip``, ``runlab.biped`` and ``runlab.bi
 kernels under them (``runlab.bid.flight``, ``runlab.slip.model``'s ``@jit`` helpers) are
 internal: they take the validated values of these callers.
 
-``TARGETS[name] = (function, strategy of an argument tuple, cost)``: ``cost`` > 1 divides
-the case count (whole simulations; the note says how many each profile runs).
+``TARGETS[name] = (function, strategy of an argument tuple, cost)``: ``cost`` > 1 would
+divide the case count; every target runs the full count (most drawn inputs are refused at
+once, so even whole simulations are cheap on average).
 ``PlanarBiped.terms`` and ``PlanarBiped.feet`` are left out: they are the documented,
 unvalidated hot path of the simulators (their callers validate).
 """
@@ -86,9 +87,11 @@ TARGETS = {
                                                    number(0.5, 2.5)), 1),
     "slip.simulate_step": (slip.simulate_step, st.tuples(_SLIP, _apex(), number(-2000, 2000),
                                                          number(0.5, 2.5)), 1),
-    "slip.deadbeat_step": (slip.deadbeat_step, st.tuples(_SLIP, _apex(), _apex()), 4),
+    "slip.deadbeat_step": (slip.deadbeat_step, st.tuples(_SLIP, _apex(), _apex()), 1),
     "slip.run_deadbeat": (slip.run_deadbeat, st.tuples(_SLIP, _apex(), st.one_of(
-        st.lists(_apex(), min_size=0, max_size=3), wrong)), 10),
+        st.lists(st.builds(slip.ApexState, st.floats(0.9, 1.3), st.floats(2, 6)), min_size=1,
+                 max_size=3),
+        st.lists(_apex(), min_size=0, max_size=3), wrong)), 1),
     "slip.paper_alpha": (slip.paper_alpha, st.tuples(number(-4, 4)), 1),
     "slip.touchdown_angle_from_paper": (slip.touchdown_angle_from_paper,
                                         st.tuples(number(-4, 4)), 1),
@@ -102,7 +105,7 @@ TARGETS = {
                                                      number(-1e3, 1e3), number(0, 3.2)), 1),
     "tslip.return_map": (tslip.return_map, st.tuples(_TSLIP, _tapex(), _vpp()), 1),
     "tslip.simulate_step": (tslip.simulate_step, st.tuples(_TSLIP, _tapex(), _vpp()), 1),
-    "tslip.deadbeat_step": (tslip.deadbeat_step, st.tuples(_TSLIP, _tapex(), _tapex()), 10),
+    "tslip.deadbeat_step": (tslip.deadbeat_step, st.tuples(_TSLIP, _tapex(), _tapex()), 1),
     "tslip.from_paper": (tslip.from_paper, st.tuples(number(-4, 4), number(-4, 4)), 1),
     "tslip.to_paper": (tslip.to_paper, st.tuples(number(-4, 4), number(-4, 4)), 1),
     # --- runlab.biped
@@ -137,7 +140,7 @@ TARGETS = {
     "biped.PlanarBiped.energy": (_ROBOT.energy, st.tuples(_q, _q), 1),
     "biped.PlanarBiped.leg_points": (_ROBOT.leg_points, st.tuples(_q), 1),
     "biped.run": (_biped_run, st.tuples(st.just(_ROBOT), number(0.6, 1.2), number(-1, 4),
-                                        integer(1, 3)), 50),
+                                        integer(1, 3)), 1),
     # --- runlab.bid
     "bid.BIDParams": (bid.BIDParams, st.tuples(number(1, 200), number(0.5, 2), number(0.3, 1.5),
                                                number(0.05, 1)), 1),
@@ -146,8 +149,8 @@ TARGETS = {
     "bid.plan_horizontal": (bid.plan_horizontal, st.tuples(
         _BID, number(-1, 1), number(-4, 4), number(-1, 1), number(0, 1), _pz(),
         st.one_of(st.none(), number(-1, 1)), st.one_of(st.none(), integer(2, 50))), 1),
-    "bid.plan_preview": (bid.plan_preview, st.tuples(_BID, vector(3, -2, 2), vector(3, -3, 3)), 2),
-    "bid.simulate": (bid.simulate, st.tuples(_BID, number(0.01, 0.3), number(1e-4, 1e-2)), 50),
+    "bid.plan_preview": (bid.plan_preview, st.tuples(_BID, vector(3, -2, 2), vector(3, -3, 3)), 1),
+    "bid.simulate": (bid.simulate, st.tuples(_BID, number(0.01, 0.3), number(1e-4, 1e-2)), 1),
 }
 
 #: Python-level wrong arguments every target must refuse too (floats is any float).

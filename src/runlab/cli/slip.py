@@ -91,10 +91,17 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 def _cmd_gait(args: argparse.Namespace) -> int:
     from runlab.slip.model import apex_energy
+    from runlab.slip.params import check_apex
     from runlab.slip.stability import periodic_gaits
 
     p = _params(args)
-    energy = apex_energy(p, ApexState(args.height, args.speed))
+    apex = ApexState(args.height, args.speed)
+    try:
+        check_apex("apex", apex)
+    except InvalidParameter:
+        raise InvalidParameter("--height/--speed", (args.height, args.speed),
+                               "an apex within 1000 m and +-1000 m/s") from None
+    energy = apex_energy(p, apex)
     rows = []
     for deg in args.angle_deg:
         for g in periodic_gaits(p, energy, deg * DEG2RAD):

@@ -17,8 +17,9 @@ import numpy as np
 from scipy.optimize import brentq
 
 from runlab.errors import InvalidParameter, StepFailure
+from runlab.parameters import real
 from runlab.slip.options import DEFAULT_OPTIONS, StanceOptions
-from runlab.slip.params import ApexState, SlipParams
+from runlab.slip.params import SOLVER_LIMITS, ApexState, SlipParams
 from runlab.slip.return_map import return_map
 
 
@@ -112,11 +113,18 @@ def periodic_gaits(
     list of PeriodicGait
         Sorted by apex height; empty when no periodic gait exists.
     """
+    if not isinstance(p, SlipParams):
+        raise TypeError(f"p must be a SlipParams, got {type(p).__name__}")
+    touchdown_angle = real("touchdown_angle", touchdown_angle)
+    energy = real("energy", energy)
     if not (0.0 < touchdown_angle < math.pi):
         raise InvalidParameter("touchdown_angle", touchdown_angle, "in (0, pi) [rad]")
     y_lo = p.rest_length * math.sin(touchdown_angle)
     y_hi = energy / (p.mass * p.gravity)
-    if not (math.isfinite(energy) and y_hi > y_lo):
+    if y_hi > SOLVER_LIMITS[0]:
+        raise InvalidParameter("energy", energy, f"at most that of a {SOLVER_LIMITS[0]:g} m apex "
+                               f"at rest, {p.mass * p.gravity * SOLVER_LIMITS[0]:.6g} [J]")
+    if not y_hi > y_lo:
         raise InvalidParameter(
             "energy", energy, f"> m g l0 sin(a) = {p.mass * p.gravity * y_lo:.6g} [J]"
         )
