@@ -192,3 +192,23 @@ def test_implausible_slip_values_are_one_line_errors(tmp_path, capsys, argv):
 def test_slip_gait_refuses_an_overflowing_apex(capsys):
     assert main(["slip", "gait", "--speed", "1e308"]) == 2
     _one_error_line(capsys.readouterr().err, "--height/--speed")
+
+
+def test_a_long_run_stops_on_ctrl_c(tmp_path):
+    """SIGINT reaches the Python between compiled steps: exit 130, one line, promptly."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen([sys.executable, "-m", "runlab.cli", "biped", "run", "--steps",
+                             "1000", "--out", str(tmp_path)], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    time.sleep(6.0)  # imports and the first strides
+    assert proc.poll() is None, proc.communicate()
+    t0 = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "runlab: interrupted"
+    assert time.perf_counter() - t0 < 10.0
