@@ -212,3 +212,10 @@ def test_a_long_run_stops_on_ctrl_c(tmp_path):
     assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1] == "runlab: interrupted"
     assert time.perf_counter() - t0 < 10.0
+
+
+def test_animate_with_both_controllers_is_a_one_line_error(tmp_path, capsys):
+    rc = main(["biped", "run", "--controller", "both", "--animate", str(tmp_path / "a.gif"),
+               "--out", str(tmp_path)])  # fmt: skip
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, "--animate")

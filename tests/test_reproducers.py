@@ -90,3 +90,14 @@ def test_huge_biped_states_are_refused_not_overflowed():
     with pytest.raises(InvalidParameter, match="q"):
         r.com([1e308, 0, 0, 0, 0, 0, 0])
     assert all(math.isfinite(x) for x in r.com(Q0))
+
+
+def test_tslip_deadbeat_without_any_feasible_step_raises():
+    """Found by the slow fuzz: every trial step failed, and the command came back with a
+    NaN residual."""
+    from runlab.errors import StepFailure
+    from runlab.tslip import TslipApex, TslipParams
+    from runlab.tslip import deadbeat_step as tslip_deadbeat
+
+    with pytest.raises(StepFailure, match="no_feasible_step"):
+        tslip_deadbeat(TslipParams(), TslipApex(0.5, 0.0, 0.0, -2.0), TslipApex(1.0, 0, 0, 0))

@@ -56,8 +56,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         strategy="momentum" if both else args.controller, sim=sim,
     )  # fmt: skip
     if both and args.animate:
-        sys.stderr.write("runlab: --animate needs one controller, not --controller both\n")
-        return 2
+        raise InvalidParameter("--animate", args.animate, "used with one controller, not "
+                               "--controller both")  # fmt: skip
     total = cfg.steps * (2 if both else 1)
     with progress(total, "biped strides", not args.json) as update:
         result = (fig5_compare if both else biped_run).run(cfg, progress=update)

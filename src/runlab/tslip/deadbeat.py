@@ -51,7 +51,9 @@ class TslipDeadbeat(VppCommand):
     residual : tuple of float
         Predicted minus target apex: height [m], speed [m/s], pitch [rad], rate [rad/s].
     predicted : TslipApex or None
-        Next apex that the command produces.
+        Next apex that the command produces (:func:`deadbeat_step` always sets it: when no
+        command of its search makes a step at all it raises ``StepFailure``
+        ``no_feasible_step`` instead).
     iterations : int
         Return-map evaluations spent.
     """
@@ -247,8 +249,11 @@ def _closest(prob: _Problem, u0: np.ndarray) -> np.ndarray:
 def _result(prob: _Problem, u: np.ndarray, exact: bool) -> TslipDeadbeat:
     c = prob.command(u)
     z = prob.raw(u)
-    pred = None if z is None else TslipApex(*(float(v) for v in z))
-    residual = (math.nan,) * 4 if z is None else tuple(float(v) for v in z - prob.tgt)
+    if z is None:  # no command of the search makes a step from this apex at all
+        raise StepFailure("no_feasible_step", f"no TSLIP command steps from {prob.apex} (every "
+                          f"trial of the dead-beat search failed; closest tried: {c})")
+    pred = TslipApex(*(float(v) for v in z))
+    residual = tuple(float(v) for v in z - prob.tgt)
     return TslipDeadbeat(c.vpp_angle, c.vpp_distance, c.damping, c.touchdown_angle,
                          exact=exact, residual=residual, predicted=pred,
                          iterations=prob.nfev)  # fmt: skip
