@@ -99,8 +99,10 @@ def command_lines(draw, path):
             continue
         n = draw(st.integers(0, 3)) if action.nargs in ("+", "*") else 1
         argv += [flag, *[draw(_token) for _ in range(n)]]
-    if draw(st.integers(0, 9)) == 0:
-        argv.append(draw(st.sampled_from(["--bogus", "extra", "-x"])))
+    if not actions or draw(st.integers(0, 9)) == 0:  # stray arguments (all a flagless
+        # command can be given)
+        argv += draw(st.lists(st.one_of(st.sampled_from(["--bogus", "extra", "-x", "--out"]),
+                                        _token), min_size=1, max_size=3))
     return argv
 
 
