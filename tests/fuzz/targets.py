@@ -52,6 +52,21 @@ def _vpp():
                                st.floats(-500, 500), st.floats(0.5, 2.5)), wrong)  # fmt: skip
 
 
+# A step's arguments: half of them near a running gait (so that many steps complete and
+# their results are checked), half anywhere.
+_SLIP_STEP = st.one_of(
+    st.tuples(st.just(slip.SlipParams.human()),
+              st.builds(slip.ApexState, st.floats(0.95, 1.3), st.floats(1.0, 6.0)),
+              st.floats(-100.0, 100.0), st.floats(1.0, 1.35)),
+    st.tuples(_SLIP, _apex(), number(-2000, 2000), number(0.5, 2.5)))  # fmt: skip
+_TSLIP_STEP = st.one_of(
+    st.tuples(st.just(tslip.TslipParams()),
+              st.builds(tslip.TslipApex, st.floats(0.85, 1.0), st.floats(0.5, 3.0),
+                        st.floats(-0.05, 0.05), st.floats(-0.3, 0.3)),
+              st.builds(tslip.VppCommand, st.floats(-0.1, 0.1), st.floats(0.05, 0.2),
+                        st.floats(-50.0, 50.0), st.floats(1.1, 1.45))),
+    st.tuples(_TSLIP, _tapex(), _vpp()))  # fmt: skip
+
 _ROBOT = biped.PlanarBiped()
 _ROBOT2 = biped.PlanarBiped(biped.BipedParams(link_mass=2.0))
 _BID = st.one_of(st.just(bid.BIDParams()), wrong)
@@ -83,10 +98,8 @@ TARGETS = {
     "slip.ApexState": (slip.ApexState, st.tuples(number(0.1, 3), number(-10, 10)), 1),
     "slip.StanceOptions": (slip.StanceOptions, st.tuples(number(1e-12, 1e-3),
                                                          number(1e-14, 1e-3)), 1),
-    "slip.return_map": (slip.return_map, st.tuples(_SLIP, _apex(), number(-2000, 2000),
-                                                   number(0.5, 2.5)), 1),
-    "slip.simulate_step": (slip.simulate_step, st.tuples(_SLIP, _apex(), number(-2000, 2000),
-                                                         number(0.5, 2.5)), 1),
+    "slip.return_map": (slip.return_map, _SLIP_STEP, 1),
+    "slip.simulate_step": (slip.simulate_step, _SLIP_STEP, 1),
     "slip.deadbeat_step": (slip.deadbeat_step, st.tuples(_SLIP, _apex(), _apex()), 1),
     "slip.run_deadbeat": (slip.run_deadbeat, st.tuples(_SLIP, _apex(), st.one_of(
         st.lists(st.builds(slip.ApexState, st.floats(0.9, 1.3), st.floats(2, 6)), min_size=1,
@@ -103,8 +116,8 @@ TARGETS = {
                                                    number(-2, 2), number(-10, 10)), 1),
     "tslip.VppCommand": (tslip.VppCommand, st.tuples(number(-2, 2), number(-1, 1),
                                                      number(-1e3, 1e3), number(0, 3.2)), 1),
-    "tslip.return_map": (tslip.return_map, st.tuples(_TSLIP, _tapex(), _vpp()), 1),
-    "tslip.simulate_step": (tslip.simulate_step, st.tuples(_TSLIP, _tapex(), _vpp()), 1),
+    "tslip.return_map": (tslip.return_map, _TSLIP_STEP, 1),
+    "tslip.simulate_step": (tslip.simulate_step, _TSLIP_STEP, 1),
     "tslip.deadbeat_step": (tslip.deadbeat_step, st.tuples(_TSLIP, _tapex(), _tapex()), 1),
     "tslip.from_paper": (tslip.from_paper, st.tuples(number(-4, 4), number(-4, 4)), 1),
     "tslip.to_paper": (tslip.to_paper, st.tuples(number(-4, 4), number(-4, 4)), 1),
