@@ -219,3 +219,26 @@ def test_animate_with_both_controllers_is_a_one_line_error(tmp_path, capsys):
                "--out", str(tmp_path)])  # fmt: skip
     assert rc == 2
     _one_error_line(capsys.readouterr().err, "--animate")
+
+
+def test_progress_on_a_terminal_shows_an_eta(monkeypatch):
+    import sys
+
+    import rich.progress
+
+    from runlab.cli.common import progress
+
+    seen = {}
+    real = rich.progress.Progress
+
+    class Spy(real):
+        def __init__(self, *columns, **kw):
+            seen["columns"] = columns
+            super().__init__(*columns, **kw)
+
+    monkeypatch.setattr(rich.progress, "Progress", Spy)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    with progress(3, "steps") as update:
+        update(1)
+    assert any(isinstance(c, rich.progress.TimeRemainingColumn) for c in seen["columns"])
+    assert "ETA" in seen["columns"]
