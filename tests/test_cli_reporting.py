@@ -242,3 +242,18 @@ def test_progress_on_a_terminal_shows_an_eta(monkeypatch):
         update(1)
     assert any(isinstance(c, rich.progress.TimeRemainingColumn) for c in seen["columns"])
     assert "ETA" in seen["columns"]
+
+
+def test_sweep_stores_each_cell_and_resumes(tmp_path, capsys):
+    argv = ["biped", "sweep", "--speeds", "0", "2", "--link-masses", "0.5", "--steps", "2",
+            "--settle", "1", "--store", str(tmp_path / "store"), "--json", "--out",
+            str(tmp_path)]  # fmt: skip
+    assert main(argv) == 0
+    first = json.loads(capsys.readouterr().out)["cells"]
+    assert len(list((tmp_path / "store").glob("*.json"))) == 2
+    assert main([*argv, "--resume"]) == 0
+    again = json.loads(capsys.readouterr().out)["cells"]
+    assert again == first
+    assert main(["biped", "sweep", "--speeds", "0", "--link-masses", "0.5", "--steps", "2",
+                 "--settle", "1", "--scheduler", "nowhere", "--out", str(tmp_path)]) == 2
+    _one_error_line(capsys.readouterr().err, "scheduler")

@@ -87,7 +87,10 @@ def command_lines(draw, path):
         if action.nargs == 0:
             argv.append(flag)
             continue
-        if action.dest in ("out", "plot", "animate", "out_file", "schedule"):
+        if action.dest == "scheduler":  # a well-formed unreachable one waits 10 s
+            argv += [flag, draw(st.sampled_from(["x", "", "tcp://", "http://a:1", "tcp://a"]))]
+            continue
+        if action.dest in ("out", "plot", "animate", "out_file", "schedule", "store"):
             argv += [flag, draw(st.sampled_from(["/dev/null/x", "a.xyz", "", "out.gif",
                                                  "transient", "."]))]  # fmt: skip
             continue

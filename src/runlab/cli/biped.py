@@ -81,6 +81,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
+    from runlab.errors import InvalidParameter
     from runlab.experiments.outputs import write_outputs
     from runlab.experiments.secer_cinar import fig4_sweep
 
@@ -90,8 +91,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         trunk_control=not args.no_trunk_control, jobs=args.jobs, controller=args.controller,
     )  # fmt: skip
     n = len(cfg.cells())
+    if args.resume and args.store is None:
+        raise InvalidParameter("--resume", True, "used with --store DIR")
+    grid = {"store": args.store, "resume": args.resume, "scheduler": args.scheduler}
     with progress(n, "biped sweep cells", not args.json) as update:
-        result = fig4_sweep.run(cfg, progress=update)
+        result = fig4_sweep.run(cfg, progress=update, **grid)
     summary = result.summary
     paths = write_outputs(fig4_sweep.plot(result), summary, args.out, "biped_sweep")
     emit(summary, paths, args.json)
@@ -210,6 +214,14 @@ def add_commands(sub) -> None:
     ):  # fmt: skip
         param_flag(sw, flag, SweepConfig, name, text)
     sw.add_argument("--no-trunk-control", action="store_true")
+    sw.add_argument("--store", metavar="DIR", help="results store: every finished cell is "
+                    "written there at once (one JSON file a cell, keyed by its config and the "
+                    "runlab version)")  # fmt: skip
+    sw.add_argument("--resume", action="store_true",
+                    help="read the cells already in --store instead of running them")
+    sw.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                    help="run the cells on this Dask distributed scheduler (--jobs is then "
+                    "ignored)")  # fmt: skip
     add_output_args(sw)
 
     from runlab.experiments.secer_cinar.robustness import RobustnessConfig

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -112,10 +113,12 @@ def _cell(cfg: SweepConfig, rc: biped_run.BipedRunConfig, s: dict) -> dict:
     }  # fmt: skip
 
 
-def run(config: SweepConfig = FULL, progress: Callable[[int], None] | None = None) -> Result:
-    """Run every (link mass, speed) cell; ``config.jobs > 1`` runs cells in worker processes."""
+def run(config: SweepConfig = FULL, progress: Callable[[int], None] | None = None,
+        **grid: Any) -> Result:  # fmt: skip
+    """Run every (link mass, speed) cell; ``config.jobs > 1`` runs cells in worker processes.
+    ``grid`` goes to :func:`runlab.sweep.run_grid` (``store``, ``resume``, ``scheduler``)."""
     cells = config.cells()
-    summaries = sweep(biped_run, cells, jobs=config.jobs, progress=progress)
+    summaries = sweep(biped_run, cells, jobs=config.jobs, progress=progress, **grid)
     rows = [_cell(config, rc, s) for rc, s in zip(cells, summaries, strict=True)]
     summary = {
         "config": {"speeds_m_per_s": list(config.speeds),
