@@ -115,8 +115,8 @@ def test_sweep_that_fell_says_which_cells(tmp_path, capsys, monkeypatch):
 
     real = fig4_sweep.run
 
-    def fallen(cfg, progress=None):
-        res = real(cfg, progress)
+    def fallen(cfg, progress=None, **grid):
+        res = real(cfg, progress, **grid)
         res.summary["cells"][0].update(fell=True, failure_reason="pitch_limit")
         res.summary["all_completed"] = False
         return res
