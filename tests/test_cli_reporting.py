@@ -257,3 +257,12 @@ def test_sweep_stores_each_cell_and_resumes(tmp_path, capsys):
     assert main(["biped", "sweep", "--speeds", "0", "--link-masses", "0.5", "--steps", "2",
                  "--settle", "1", "--scheduler", "nowhere", "--out", str(tmp_path)]) == 2
     _one_error_line(capsys.readouterr().err, "scheduler")
+
+
+def test_a_folder_as_figure_path_is_a_one_line_error(tmp_path, capsys):
+    """Found by the CLI fuzz: --plot naming an existing folder crashed on writing."""
+    (tmp_path / "out.gif").mkdir()
+    rc = main(["bid", "run", "--scenario", "accelerate", "--fast", "--out", str(tmp_path),
+               "--plot", str(tmp_path / "out.gif")])  # fmt: skip
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, "--plot")

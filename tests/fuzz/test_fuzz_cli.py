@@ -150,6 +150,15 @@ def _fuzz(path: tuple[str, ...], n: int, tmp_path) -> Counter:
     return counts
 
 
+@pytest.fixture(autouse=True)
+def _in_a_scratch_folder(tmp_path, monkeypatch):
+    """Relative paths the fuzz draws (``--out 0.0``, ``--out .``) land in ``tmp_path``, not
+    in the checkout."""
+    work = tmp_path / "cwd"
+    work.mkdir()
+    monkeypatch.chdir(work)
+
+
 @pytest.mark.parametrize("path", sorted(COMMANDS), ids=" ".join)
 def test_fuzz_cli_short(path, tmp_path):
     counts = _fuzz(path, CLI_SHORT, tmp_path)

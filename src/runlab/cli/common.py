@@ -221,6 +221,8 @@ def check_figure_path(flag: str, value: str) -> None:
     parent = Path(value).parent
     if parent.exists() and not parent.is_dir():
         raise InvalidParameter(flag, value, "a path in a folder")
+    if Path(value).is_dir():
+        raise InvalidParameter(flag, value, "a file path (this is a folder)")
 
 
 def check_animation_path(flag: str, value: str) -> None:
@@ -240,6 +242,8 @@ def check_animation_path(flag: str, value: str) -> None:
     parent = Path(value).parent
     if parent.exists() and not parent.is_dir():
         raise InvalidParameter(flag, value, "a path in a folder")
+    if Path(value).is_dir():
+        raise InvalidParameter(flag, value, "a file path (this is a folder)")
 
 
 def one_line(err: Any) -> str:
