@@ -266,3 +266,11 @@ def test_a_folder_as_figure_path_is_a_one_line_error(tmp_path, capsys):
                "--plot", str(tmp_path / "out.gif")])  # fmt: skip
     assert rc == 2
     _one_error_line(capsys.readouterr().err, "--plot")
+
+
+def test_a_sweep_refuses_an_implausible_apex_before_running(tmp_path, capsys):
+    """Found by the slow CLI fuzz: --apex-height 1001 failed inside every cell (status 3)."""
+    rc = main(["biped", "sweep", "--speeds", "0", "--link-masses", "0.5", "--steps", "2",
+               "--settle", "1", "--apex-height", "1001", "--out", str(tmp_path)])  # fmt: skip
+    assert rc == 2
+    _one_error_line(capsys.readouterr().err, "apex_height")

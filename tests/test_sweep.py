@@ -106,3 +106,14 @@ def test_a_dask_cluster_gives_the_same_table(tmp_path):
         assert len(client.scheduler_info()["workers"]) == 2
     assert [r.summary for r in on_dask] == [r.summary for r in local]
     assert len(list((tmp_path / "store").glob("*.json"))) == 6
+
+
+def test_a_points_own_runlab_error_stays_a_runlab_error(tmp_path):
+    from runlab.errors import RunlabError
+
+    bug = ProbeConfig(0.0, str(tmp_path / "log"), fail=True)
+    refusal = ProbeConfig(1.0, str(tmp_path / "log"), fail="runlab")
+    with pytest.raises(RuntimeError, match="ValueError"):
+        sweep(PROBE, [bug])
+    with pytest.raises(RunlabError, match="InvalidParameter"):
+        sweep(PROBE, [refusal])

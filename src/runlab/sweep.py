@@ -79,7 +79,10 @@ def _point(job: tuple[str, Any]) -> dict:
         json.dumps(summary)  # a summary that cannot be stored is an error of the point
         return {"status": "ok", "summary": summary}
     except Exception as err:
+        from runlab.errors import RunlabError
+
         return {"status": "error", "error": {"type": type(err).__name__, "message": str(err),
+                                             "runlab_error": isinstance(err, RunlabError),
                                              "traceback": traceback.format_exc(limit=5)}}
 
 
@@ -212,13 +215,18 @@ def sweep(experiment: ModuleType | str, configs: Sequence[Any], *, jobs: int = 1
 
     Raises
     ------
-    RuntimeError
+    RunlabError or RuntimeError
         After every point has finished (and been stored), when one of them raised: the
-        first such error, with its type and message.
+        first such error, with its type and message (a ``RunlabError`` when the point's
+        own error was one).
     """
+    from runlab.errors import RunlabError
+
     results = run_grid(experiment, configs, jobs=jobs, progress=progress, **kwargs)
     for r in results:
         if r.status == "error":
-            raise RuntimeError(f"grid point {r.key} failed: {r.error['type']}: "
-                               f"{r.error['message']}")  # fmt: skip
+            text = f"grid point {r.key} failed: {r.error['type']}: {r.error['message']}"
+            # runlab's own refusal of a point's input stays a runlab error (a one-line error
+            # at the CLI); anything else is a bug.
+            raise (RunlabError if r.error.get("runlab_error") else RuntimeError)(text)
     return [r.summary for r in results]

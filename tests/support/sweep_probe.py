@@ -13,7 +13,7 @@ class ProbeConfig:
     x: float
     log: str
     sleep: float = 0.0
-    fail: bool = False
+    fail: bool | str = False  # True: a ValueError; "runlab": an InvalidParameter
 
 
 @dataclass
@@ -25,6 +25,10 @@ def run(cfg: ProbeConfig) -> ProbeResult:
     with open(cfg.log, "a") as f:
         f.write(f"{cfg.x!r}\n")
     time.sleep(cfg.sleep)
+    if cfg.fail == "runlab":
+        from runlab.errors import InvalidParameter
+
+        raise InvalidParameter("x", cfg.x, "a point this probe accepts")
     if cfg.fail:
         raise ValueError(f"probe failed at x = {cfg.x}")
     return ProbeResult({"x": cfg.x, "y": cfg.x**2 + 0.5})

@@ -57,7 +57,7 @@ class BipedRunConfig:
     """
 
     speed: float = param(2.0, unit="m/s", source="Fig. 4 grid")
-    apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True, source="Fig. 4")
+    apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True, hi=2.0, source="Fig. 4")
     steps: int = int_param(50, lo=1, hi=1000, source="Fig. 4-5: 50 strides",
                            doc="at most 1000 (the time series take about 0.3 MB a stride)")
     schedule: str = choice_param("constant", ("constant", "transient"))

@@ -50,7 +50,7 @@ class SweepConfig:
     link_masses: tuple[float, ...] = tuple_param((0.25, 0.5, 1.0, 1.5, 2.0, 2.5), unit="kg",
                                                  lo=0.0, lo_open=True, hi=100.0,
                                                  source="Fig. 4")  # fmt: skip
-    apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True, source="Fig. 4")
+    apex_height: float = param(0.8, unit="m", lo=0.0, lo_open=True, hi=2.0, source="Fig. 4")
     steps: int = int_param(50, lo=1)
     settle: int = int_param(15, lo=0)
     trunk_control: bool = bool_param(True)
