@@ -9,7 +9,7 @@ import pytest
 from runlab.cli import bid as cli_bid
 from runlab.cli.common import Parser
 from runlab.experiments.englsberger import max_down_force
-from runlab.experiments.registry import BID_SCENARIOS, study
+from runlab.experiments.registry import BID_SCENARIOS, PLANNING_STUDIES, study
 from runlab.viz.style import save
 
 
@@ -24,7 +24,7 @@ OWN = {"lateral-10kN": "max_leg_length_m", "joystick": "tracking_rms_m",
        "push-z": "periodicity_error", "cmp-deviation": "cmp_range_steady_mm"}  # fmt: skip
 
 
-@pytest.mark.parametrize("name", sorted(BID_SCENARIOS))
+@pytest.mark.parametrize("name", sorted(set(BID_SCENARIOS) - set(PLANNING_STUDIES)))
 def test_scenario_fast(name, tmp_path):
     mod, result = run_scenario(name, fast=True)
     s = result.summary

@@ -92,11 +92,14 @@ STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("speeds", ENGLSBERGER, _EN + "speeds", "bid_speeds"),
     Study("cmp-deviation", ENGLSBERGER, _EN + "cmp_deviation", "bid_cmp_deviation"),
     Study("max-down-force", ENGLSBERGER, _EN + "max_down_force", "bid_max_down_force"),
+    Study("fig6-free-parameter", ENGLSBERGER, _EN + "fig6_free_parameter", "bid_fig6"),
 )}  # fmt: skip
 
 #: The single-run BID scenarios of ``runlab bid run --scenario``.
-BID_SCENARIOS = ("accelerate", "cmp-deviation", "joystick", "lateral-10kN", "push-x", "push-y",
-                 "push-z", "speeds")  # fmt: skip
+BID_SCENARIOS = ("accelerate", "cmp-deviation", "fig6-free-parameter", "joystick",
+                 "lateral-10kN", "push-x", "push-y", "push-z", "speeds")  # fmt: skip
+#: Those of them that plan one stance and simulate nothing (no control steps, no fall).
+PLANNING_STUDIES = ("fig6-free-parameter",)
 
 
 def study(name: str) -> Study:
