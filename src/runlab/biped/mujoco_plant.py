@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections import Counter, deque
+from collections import Counter
 from collections.abc import Callable
 from typing import Any
 
@@ -42,11 +42,18 @@ from runlab.biped.mjcf import JOINTS, MujocoParams, mjcf_xml
 from runlab.biped.model import LEG_JOINTS, PlanarBiped, check_state
 from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
-from runlab.biped.result import BipedResult, checked_torque
+from runlab.biped.result import (
+    ControlLog,
+    Sensor,
+    checked_torque,
+    finish,
+    new_result,
+    pose_failure,
+    start_state,
+)
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.hybrid.failure import Failure
 from runlab.hybrid.protocols import Controller
-from runlab.units import deg
 
 #: runlab's coordinate of each MuJoCo joint that is one of them (the knees are not).
 _OWN = {"x": X, "z": Y, "pitch": TH, "a1": A1, "b1": B1, "a2": A2, "b2": B2}
@@ -262,12 +269,7 @@ def simulate_mujoco(
     if opt.update_on_event:
         raise InvalidParameter("control", "ideal", "'strict' on the MuJoCo plant (contacts "
                                "are seen at ticks)")  # fmt: skip
-    q, v = check_state("q0", q0).copy(), check_state("v0", v0).copy()
-    if not (t_end > 0 and math.isfinite(t_end)):
-        raise InvalidParameter("t_end", t_end, "a finite number > 0 [s]")
-    for leg in (0, 1):
-        if robot.foot_position(q, leg)[1] <= 0.0:
-            raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
+    q, v = start_state(robot, q0, v0, t_end)
     n_sub = _ticks(opt, settings)
     warned = WARNINGS.copy()
     ground = (opt.ground_step_x, opt.ground_step_height)
@@ -275,28 +277,14 @@ def simulate_mujoco(
     plant.set_state(q, v)
     rigid = BipedDynamics(robot)  # the controller's velocity estimate in stance
     act = opt.actuators.as_array()
-    n_max = math.ceil(t_end / opt.dt) + 1
-    T = np.empty(n_max)
-    Q, V = np.empty((n_max, NQ)), np.empty((n_max, NQ))
-    TAU, F = np.zeros((n_max, 4)), np.zeros((n_max, 2))
-    MODE = np.full(n_max, FLIGHT, dtype=int)
-    res = BipedResult(T, Q, V, TAU, F, MODE)
+    res = new_result(robot, t_end, opt.dt)
+    T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
     res.plant = "mujoco"
-    weight = robot.total_mass * robot.params.gravity
-    res.min_load = 0.01 * weight
     mode, t, n = FLIGHT, 0.0, 0
     foot_anchor, t_landed, unloaded = None, 0.0, 0
-    reference = getattr(controller, "reference", None)
-    c_t: list[float] = []
-    c_mode: list[int] = []
-    c_com: list[np.ndarray] = []
-    c_ref: list[Any] = []
-    no_ref = np.full(2, np.nan)
+    log = ControlLog(controller)
+    sensor = Sensor(opt)
     wall0 = time.perf_counter()
-    rng = np.random.default_rng(opt.sensor_seed)
-    sd_q = np.array([0.0, 0.0, opt.imu_noise] + [opt.encoder_noise] * 4)
-    sd_v = np.array([0.0, 0.0, opt.imu_rate_noise] + [opt.encoder_rate_noise] * 4)
-    samples: deque = deque(maxlen=opt.sensor_delay + 1)
 
     def fail(reason: str, message: str, tt: float) -> None:
         res.failure = Failure(reason, message, tt, np.concatenate([q, v]))
@@ -304,16 +292,11 @@ def simulate_mujoco(
     def record(kind: str, value: Any) -> None:
         res.records[kind].append(value)
 
-    def measure(qq: np.ndarray, vv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if opt.exact_sensing:
-            return qq, vv
-        return qq + sd_q * rng.standard_normal(NQ), vv + sd_v * rng.standard_normal(NQ)
-
     def event(name: str, tt: float, leg: int) -> None:
         res.events.append((tt, name, leg))
         res.event_count[name] += 1
         try:
-            controller.notify(name, tt, *measure(q, v), leg)
+            controller.notify(name, tt, *sensor.measure(q, v), leg)
         except StepFailure as err:
             fail(err.reason, str(err), tt)
 
@@ -359,9 +342,8 @@ def simulate_mujoco(
         T[n], Q[n], V[n], MODE[n] = t, q, v, mode
         if mode != FLIGHT:
             F[n] = forces[mode]
-        if not opt.exact_sensing:
-            samples.append(measure(q, v))
-        qm, vm = samples[0] if samples else (q, v)
+        sensor.tick(q, v)
+        qm, vm = sensor.seen(q, v)
         if mode != FLIGHT and settings.contact_aided:
             vm = rigid.impact(qm, vm, mode)
         tau = checked_torque(controller, t, qm, vm, mode, fail)
@@ -370,10 +352,7 @@ def simulate_mujoco(
         if opt.actuators.enabled:
             tau = tau.copy()
             saturate(tau, v, act)
-        c_t.append(t)
-        c_mode.append(mode)
-        c_com.append(robot.com(q))
-        c_ref.append(reference(t, mode) if reference is not None else no_ref)
+        log.add(t, mode, robot.com(q))
         TAU[n] = tau
         n += 1
         push = 0.0
@@ -391,31 +370,14 @@ def simulate_mujoco(
         if foot_anchor is not None:
             drift = float(np.linalg.norm(plant.feet()[mode] - foot_anchor))
             res.max_constraint_drift = max(res.max_constraint_drift, drift)
-        if abs(q[TH]) > opt.max_pitch:
-            fail("pitch_limit", f"|pitch| = {deg(abs(q[TH])):.1f} deg > "
-                 f"{deg(opt.max_pitch):.0f} deg", t)  # fmt: skip
-        elif q[Y] < opt.min_hip_height:
-            fail("hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m", t)
-        else:
-            for leg, (ia, ib) in enumerate(LEG_JOINTS):
-                d = q[ia] - q[ib]
-                if d < opt.leg_margin or d > math.pi - opt.leg_margin:
-                    fail("leg_singular", f"leg {leg} {'extended' if d < 1 else 'folded'} "
-                         f"(a - b = {d:.3f} rad)", t)  # fmt: skip
-                    break
+        bad = pose_failure(q, opt)  # MuJoCo's contacts keep the feet up: no gap check
+        if bad is not None:
+            fail(*bad, t)
         if progress is not None:
             progress(t)
         if stop is not None and stop(res):
             break
-    if n < n_max:
-        T[n], Q[n], V[n], MODE[n] = t, q, v, mode
-        n += 1
-    res.t, res.q, res.v = T[:n].copy(), Q[:n].copy(), V[:n].copy()
-    res.tau, res.force, res.mode = TAU[:n].copy(), F[:n].copy(), MODE[:n].copy()
-    res.control_t, res.control_mode = np.array(c_t), np.array(c_mode, dtype=int)
-    res.control_com = np.array(c_com).reshape(-1, 2)
-    res.control_ref = np.array(c_ref, dtype=float).reshape(-1, 2)
-    res.wall_time_s = time.perf_counter() - wall0
+    finish(res, n, t, q, v, mode, log, wall0)
     for msg, k in (WARNINGS - warned).items():
         res.records["mujoco_warning"].append((msg, k))
     return res

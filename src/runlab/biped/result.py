@@ -5,9 +5,11 @@ checked controller call both loops make."""
 from __future__ import annotations
 
 import math
-from collections import defaultdict
+import time
+from collections import defaultdict, deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -95,3 +97,121 @@ def checked_torque(controller: Controller, t: float, q: np.ndarray, v: np.ndarra
         fail("non_finite_state", f"controller returned torques {tq}", t)
         return None
     return tq
+
+
+# ---------------------------------------------------------------- shared by both loops
+def start_state(robot, q0: np.ndarray, v0: np.ndarray,
+                t_end: float) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """The checked initial flight state (copies) of a simulation lasting ``t_end`` [s]."""
+    from runlab.biped.model import check_state
+    from runlab.errors import InvalidParameter
+
+    q, v = check_state("q0", q0).copy(), check_state("v0", v0).copy()
+    if not (t_end > 0 and math.isfinite(t_end)):
+        raise InvalidParameter("t_end", t_end, "a finite number > 0 [s]")
+    for leg in (0, 1):
+        if robot.foot_position(q, leg)[1] <= 0.0:
+            raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
+    return q, v
+
+
+def new_result(robot, t_end: float, dt: float) -> BipedResult:
+    """A result with its time series allocated for ``t_end / dt`` ticks (plus the last)."""
+    from runlab.biped.coordinates import NQ
+
+    n_max = math.ceil(t_end / dt) + 1
+    res = BipedResult(np.empty(n_max), np.empty((n_max, NQ)), np.empty((n_max, NQ)),
+                      np.zeros((n_max, 4)), np.zeros((n_max, 2)),
+                      np.full(n_max, FLIGHT, dtype=int))  # fmt: skip
+    res.min_load = 0.01 * robot.total_mass * robot.params.gravity
+    return res
+
+
+class ControlLog:
+    """What each controller call saw: time, mode, COM and the controller's reference."""
+
+    NO_REF = np.full(2, np.nan)
+
+    def __init__(self, controller: Controller) -> None:
+        self.reference = getattr(controller, "reference", None)
+        self.t: list[float] = []
+        self.mode: list[int] = []
+        self.com: list[np.ndarray] = []
+        self.ref: list[Any] = []
+
+    def add(self, t: float, mode: int, com: np.ndarray) -> None:
+        self.t.append(t)
+        self.mode.append(mode)
+        self.com.append(com)
+        self.ref.append(self.reference(t, mode) if self.reference is not None else self.NO_REF)
+
+
+class Sensor:
+    """What the controller sees: the state with Gaussian sensor noise (joint angles and the
+    pitch, and their rates; the hip exactly), ``sensor_delay`` ticks old."""
+
+    def __init__(self, opt) -> None:
+        from runlab.biped.coordinates import NQ
+
+        self.exact = opt.exact_sensing
+        self.rng = np.random.default_rng(opt.sensor_seed)
+        self.sd_q = np.array([0.0, 0.0, opt.imu_noise] + [opt.encoder_noise] * 4)
+        self.sd_v = np.array([0.0, 0.0, opt.imu_rate_noise] + [opt.encoder_rate_noise] * 4)
+        self.samples: deque = deque(maxlen=opt.sensor_delay + 1)
+        self.nq = NQ
+
+    def measure(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """One noisy sample of ``(q, v)`` (the state itself with exact sensing)."""
+        if self.exact:
+            return q, v
+        return (q + self.sd_q * self.rng.standard_normal(self.nq),
+                v + self.sd_v * self.rng.standard_normal(self.nq))  # fmt: skip
+
+    def tick(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Sample at a control tick (nothing to keep with exact sensing)."""
+        if not self.exact:
+            self.samples.append(self.measure(q, v))
+
+    def seen(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The delayed sample the controller acts on (the true state with exact sensing)."""
+        return self.samples[0] if self.samples else (q, v)
+
+
+def pose_failure(q: np.ndarray, opt, gaps: np.ndarray | None = None,
+                 stance: int = FLIGHT) -> tuple[str, str] | None:  # fmt: skip
+    """``(reason, message)`` of the first pose failure, in order: ``pitch_limit``,
+    ``hip_too_low``, ``foot_below_ground`` (a foot other than ``stance`` more than 1 um
+    under the ground, from its ``gaps``; unchecked without them), ``leg_singular``."""
+    from runlab.biped.coordinates import LEG_JOINTS, TH, Y
+    from runlab.units import deg
+
+    if abs(q[TH]) > opt.max_pitch:
+        return "pitch_limit", (f"|pitch| = {deg(abs(q[TH])):.1f} deg > "
+                               f"{deg(opt.max_pitch):.0f} deg")  # fmt: skip
+    if q[Y] < opt.min_hip_height:
+        return "hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m"
+    if gaps is not None and any(g < -1e-6 for leg, g in enumerate(gaps) if leg != stance):
+        return "foot_below_ground", "a free foot is below the ground"
+    for leg, (ia, ib) in enumerate(LEG_JOINTS):
+        d = q[ia] - q[ib]
+        if d < opt.leg_margin or d > math.pi - opt.leg_margin:
+            return "leg_singular", (f"leg {leg} {'extended' if d < 1 else 'folded'} "
+                                    f"(a - b = {d:.3f} rad)")  # fmt: skip
+    return None
+
+
+def finish(res: BipedResult, n: int, t: float, q: np.ndarray, v: np.ndarray, mode: int,
+           log: ControlLog | None, wall0: float) -> BipedResult:  # fmt: skip
+    """Record the final state, trim the time series to ``n`` ticks and add the controller
+    calls and the wall time."""
+    if n < len(res.t):  # the final state
+        res.t[n], res.q[n], res.v[n], res.mode[n] = t, q, v, mode
+        n += 1
+    res.t, res.q, res.v = res.t[:n].copy(), res.q[:n].copy(), res.v[:n].copy()
+    res.tau, res.force, res.mode = res.tau[:n].copy(), res.force[:n].copy(), res.mode[:n].copy()
+    if log is not None:
+        res.control_t, res.control_mode = np.array(log.t), np.array(log.mode, dtype=int)
+        res.control_com = np.array(log.com).reshape(-1, 2)
+        res.control_ref = np.array(log.ref, dtype=float).reshape(-1, 2)
+    res.wall_time_s = time.perf_counter() - wall0
+    return res

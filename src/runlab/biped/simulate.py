@@ -25,21 +25,28 @@ from __future__ import annotations
 
 import math
 import time
-from collections import deque
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from runlab.biped.dynamics import EVENTS, FLIGHT, BipedDynamics
-from runlab.biped.model import LEG_JOINTS, NQ, TH, PlanarBiped, Y, check_state
+from runlab.biped.model import PlanarBiped
 from runlab.biped.options import SimOptions
-from runlab.biped.result import BipedResult, checked_torque
+from runlab.biped.result import (
+    BipedResult,
+    ControlLog,
+    Sensor,
+    checked_torque,
+    finish,
+    new_result,
+    pose_failure,
+    start_state,
+)
 from runlab.biped.saturation import saturate
-from runlab.errors import InvalidParameter, StepFailure
+from runlab.errors import StepFailure
 from runlab.hybrid.failure import Failure
 from runlab.hybrid.protocols import Controller
-from runlab.units import deg
 
 
 def _compiled_engine(controller: Controller, opt: SimOptions, robot: PlanarBiped) -> bool:
@@ -100,30 +107,15 @@ def simulate(
 
         return simulate_mujoco(robot, controller, q0, v0, t_end, options=opt,
                                settings=opt.mujoco, stop=stop, progress=progress)  # fmt: skip
-    q, v = check_state("q0", q0).copy(), check_state("v0", v0).copy()
-    if not (t_end > 0 and math.isfinite(t_end)):
-        raise InvalidParameter("t_end", t_end, "a finite number > 0 [s]")
-    for leg in (0, 1):
-        if robot.foot_position(q, leg)[1] <= 0.0:
-            raise InvalidParameter("q0", q.tolist(), "a flight state with both feet above ground")
+    q, v = start_state(robot, q0, v0, t_end)
     plant = BipedDynamics(robot, opt.dynamics, opt.ground)
     act = opt.actuators.as_array()
-    n_max = math.ceil(t_end / opt.dt) + 1
-    T = np.empty(n_max)
-    Q, V = np.empty((n_max, NQ)), np.empty((n_max, NQ))
-    TAU, F = np.zeros((n_max, 4)), np.zeros((n_max, 2))
-    MODE = np.full(n_max, FLIGHT, dtype=int)
-    res = BipedResult(T, Q, V, TAU, F, MODE)
+    res = new_result(robot, t_end, opt.dt)
+    T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
     weight = robot.total_mass * robot.params.gravity
-    res.min_load = 0.01 * weight
     mode, t, n = FLIGHT, 0.0, 0
     foot_anchor = None
-    reference = getattr(controller, "reference", None)
-    c_t: list[float] = []
-    c_mode: list[int] = []
-    c_com: list[np.ndarray] = []
-    c_ref: list[Any] = []
-    no_ref = np.full(2, np.nan)
+    log = ControlLog(controller)
     wall0 = time.perf_counter()
 
     def fail(reason: str, message: str, tt: float) -> None:
@@ -136,34 +128,22 @@ def simulate(
         res.events.append((tt, name, leg))
         res.event_count[name] += 1
         try:
-            controller.notify(name, tt, *measure(q, v), leg)
+            controller.notify(name, tt, *sensor.measure(q, v), leg)
         except StepFailure as err:
             fail(err.reason, str(err), tt)
 
     # What the controller sees: the state, sampled at each tick with sensor noise, and
     # ``sensor_delay`` ticks old (events are seen with fresh noise at their time).
-    rng = np.random.default_rng(opt.sensor_seed)
-    sd_q = np.array([0.0, 0.0, opt.imu_noise] + [opt.encoder_noise] * 4)
-    sd_v = np.array([0.0, 0.0, opt.imu_rate_noise] + [opt.encoder_rate_noise] * 4)
-    samples: deque = deque(maxlen=opt.sensor_delay + 1)
-
-    def measure(qq: np.ndarray, vv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if opt.exact_sensing:
-            return qq, vv
-        return qq + sd_q * rng.standard_normal(NQ), vv + sd_v * rng.standard_normal(NQ)
+    sensor = Sensor(opt)
 
     def torque(tt: float):
-        qm, vm = samples[0] if samples else (q, v)
-        tq = checked_torque(controller, tt, qm, vm, mode, fail)
+        tq = checked_torque(controller, tt, *sensor.seen(q, v), mode, fail)
         if tq is None:
             return None
         if opt.actuators.enabled:
             tq = tq.copy()  # the controller's own array stays as it returned it
             saturate(tq, v, act)
-        c_t.append(tt)
-        c_mode.append(mode)
-        c_com.append(plant.com(q, v))
-        c_ref.append(reference(tt, mode) if reference is not None else no_ref)
+        log.add(tt, mode, plant.com(q, v))
         return tq
 
     if _compiled_engine(controller, opt, robot):
@@ -172,13 +152,7 @@ def simulate(
         t, q, v, mode, n = simulate_compiled(robot, controller, q, v, t_end, opt, stop, progress,
                                              res, (T, Q, V, TAU, F, MODE), fail, record,
                                              event)  # fmt: skip
-        if n < n_max:  # the final state
-            T[n], Q[n], V[n], MODE[n] = t, q, v, mode
-            n += 1
-        res.t, res.q, res.v = T[:n].copy(), Q[:n].copy(), V[:n].copy()
-        res.tau, res.force, res.mode = TAU[:n].copy(), F[:n].copy(), MODE[:n].copy()
-        res.wall_time_s = time.perf_counter() - wall0
-        return res
+        return finish(res, n, t, q, v, mode, None, wall0)
     try:
         controller.start(t, q, v, record)
     except StepFailure as err:
@@ -190,8 +164,7 @@ def simulate(
             pushed = True
             record("push", (t, opt.push_impulse))
         T[n], Q[n], V[n], MODE[n] = t, q, v, mode
-        if not opt.exact_sensing:
-            samples.append(measure(q, v))
+        sensor.tick(q, v)
         tau = torque(t)
         if tau is None:
             break
@@ -265,20 +238,9 @@ def simulate(
         if foot_anchor is not None:
             drift = float(np.linalg.norm(feet[mode] - foot_anchor))
             res.max_constraint_drift = max(res.max_constraint_drift, drift)
-        if abs(q[TH]) > opt.max_pitch:
-            fail("pitch_limit", f"|pitch| = {deg(abs(q[TH])):.1f} deg > "
-                 f"{deg(opt.max_pitch):.0f} deg", t)  # fmt: skip
-        elif q[Y] < opt.min_hip_height:
-            fail("hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m", t)
-        elif any(gap < -1e-6 for leg, gap in enumerate(plant.gaps(q)) if leg != mode):
-            fail("foot_below_ground", "a free foot is below the ground", t)
-        else:
-            for leg, (ia, ib) in enumerate(LEG_JOINTS):
-                d = q[ia] - q[ib]
-                if d < opt.leg_margin or d > math.pi - opt.leg_margin:
-                    fail("leg_singular", f"leg {leg} {'extended' if d < 1 else 'folded'} "
-                         f"(a - b = {d:.3f} rad)", t)  # fmt: skip
-                    break
+        bad = pose_failure(q, opt, plant.gaps(q), mode)
+        if bad is not None:
+            fail(*bad, t)
         if res.failure is None and mode != FLIGHT:
             lam = plant.accel(q, v, tau, mode)[1]
             if lam[1] > 0.01 * weight and abs(lam[0]) > opt.friction * lam[1]:
@@ -288,13 +250,4 @@ def simulate(
             progress(t)
         if stop is not None and stop(res):
             break
-    if n < n_max:  # the final state
-        T[n], Q[n], V[n], MODE[n] = t, q, v, mode
-        n += 1
-    res.t, res.q, res.v = T[:n].copy(), Q[:n].copy(), V[:n].copy()
-    res.tau, res.force, res.mode = TAU[:n].copy(), F[:n].copy(), MODE[:n].copy()
-    res.control_t, res.control_mode = np.array(c_t), np.array(c_mode, dtype=int)
-    res.control_com = np.array(c_com).reshape(-1, 2)
-    res.control_ref = np.array(c_ref, dtype=float).reshape(-1, 2)
-    res.wall_time_s = time.perf_counter() - wall0
-    return res
+    return finish(res, n, t, q, v, mode, log, wall0)
