@@ -25,7 +25,8 @@ import numpy as np
 from runlab._jit import jit
 from runlab.bid.params import BIDParams
 from runlab.bid.poly import poly
-from runlab.errors import InvalidParameter, StepFailure
+from runlab.errors import StepFailure
+from runlab.parameters import real
 
 
 class InfeasiblePlan(StepFailure):
@@ -89,12 +90,7 @@ INPUT_LIMIT = 1e6
 
 
 def _finite(name: str, value: float) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float | np.floating | np.integer):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
-    v = float(value)
-    if not (math.isfinite(v) and abs(v) <= INPUT_LIMIT):
-        raise InvalidParameter(name, value, f"a finite number within +-{INPUT_LIMIT:g}")
-    return v
+    return real(name, value, -INPUT_LIMIT, INPUT_LIMIT)
 
 
 def _finite_plan(out: np.ndarray, what: str) -> np.ndarray:
