@@ -1,5 +1,6 @@
 # Two commands do all the set-up on a fresh machine with Python 3.11 and make:
-#   make run    install runlab into .venv and run the main job (figures + summary in results/)
+#   make run    install runlab into .venv and reproduce both papers (--fast) into
+#               results/report/index.html
 #   make test   install runlab with its dev extra into .venv and run the test suite
 PYTHON ?= python3
 VENV   := .venv
@@ -24,17 +25,18 @@ $(VENV)/.installed-dev: pyproject.toml | $(PY)
 	touch $@ $(VENV)/.installed
 
 run: $(VENV)/.installed
-	$(VENV)/bin/runlab demo --out results
+	$(VENV)/bin/runlab reproduce --fast --out results
+	@echo "open $(CURDIR)/results/report/index.html"
 
 test: $(VENV)/.installed-dev
-	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks tools
 	$(PY) -m pytest
 
 test-all: $(VENV)/.installed-dev
 	$(PY) -m pytest -m ''
 
 lint: $(VENV)/.installed-dev
-	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks tools
 
 bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_slip.py

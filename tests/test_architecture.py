@@ -69,7 +69,7 @@ def _rank(name: str) -> int:
     # dead-beat's first guess) its dead-beat.
     ranks = {"errors": 0, "parameters": 0, "units": 0, "_jit": 0, "hybrid": 1, "slip": 2,
              "tslip": 3, "biped": 4, "bid": 4, "experiments": 5, "sweep": 6, "viz": 6, "warmup": 6,
-             "cli": 7}
+             "reproduce": 7, "cli": 8}
     return ranks.get(top, 0)
 
 

@@ -74,6 +74,23 @@ def test_max_down_force_fast(tmp_path, capsys):
     assert s["max_down_force_N"] > 0 and s["bracket_N"][1] - s["bracket_N"][0] <= 25.0
 
 
+def test_max_down_force_conditions_are_flags_and_only_typed_ones_apply(tmp_path, capsys):
+    from runlab.cli import main
+
+    argv = ["bid", "max-down-force", "--json", "--fast", "--out", str(tmp_path)]
+    assert main([*argv, "--speed", "2", "--touchdown-guard=desired"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    # --fast's 2 s hold stays (not the flag's default of 10 s); the typed conditions apply
+    assert s["conditions"] == {"speed_m_per_s": 2.0, "t_on_s": 0.5, "hold_s": 2.0,
+                               "after_s": 0.0, "touchdown_guard": "desired",
+                               "failure_height_m": 0.0}  # fmt: skip
+    same = max_down_force.run(max_down_force.Config(hold=2.0, tol=25.0, speed=2.0,
+                                                    touchdown_guard="desired"))  # fmt: skip
+    assert s["max_down_force_N"] == same.summary["max_down_force_N"]
+    assert main([*argv, "--failure-height", "2"]) == 2
+    assert "failure_height" in capsys.readouterr().err
+
+
 @pytest.mark.slow
 def test_max_down_force_full():
     r = max_down_force.run()

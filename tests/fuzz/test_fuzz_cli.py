@@ -36,7 +36,7 @@ BASE = {
     ("slip", "run"): ["--steps", "2", "--no-plot"],
 }
 #: Commands whose valid run takes minutes: only their refusals are fuzzed (--out a file).
-ONLY_BAD = {("demo",), ("warmup",)}
+ONLY_BAD = {("demo",), ("warmup",), ("reproduce",)}
 
 
 def _commands() -> dict[tuple[str, ...], argparse.ArgumentParser]:

@@ -3,16 +3,18 @@
 Errors from runlab (bad flags, invalid parameters, failed runs) print one line,
 ``runlab: error: ...``, on stderr and exit with status 2; there is no traceback. Exit
 status: 0 done, 1 a run that failed physically, 2 bad input, 3 an internal error (a bug,
-also one line), 130 interrupted.
+also one line), 130 interrupted, 141 the output pipe closed early.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import os
 import sys
 from collections.abc import Sequence
 
-from runlab.cli import bid, biped, slip
+from runlab.cli import bid, biped, reproduce, slip
 from runlab.cli.common import (
     Parser,
     check_animation_path,
@@ -42,7 +44,7 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 EXIT_CODES = ("exit status: 0 the run completed; 1 it ran but failed physically (the robot "
               "fell, a target was unreachable); 2 bad input (a flag, a value or a file); "
-              "3 an internal error (a bug); 130 interrupted")
+              "3 an internal error (a bug); 130 interrupted; 141 the output pipe closed early")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -62,6 +64,7 @@ def build_parser() -> argparse.ArgumentParser:
     biped.add_commands(sub)
     bid.add_commands(sub)
     slip.add_commands(sub)
+    reproduce.add_commands(sub)
     return ap
 
 
@@ -86,6 +89,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RunlabError as err:
         sys.stderr.write(f"runlab: error: {one_line(err)}\n")
         return 2
+    except BrokenPipeError:  # stdout closed early (`| head`): stop quietly, as cat does
+        with contextlib.suppress(OSError):
+            sys.stdout = open(os.devnull, "w")  # no flush error at exit
+        return 141
     except KeyboardInterrupt:
         sys.stderr.write("runlab: interrupted\n")
         return 130

@@ -3,11 +3,20 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import sys
 
-from runlab.cli.common import add_output_args, command, emit, group, progress
+from runlab.cli.common import (
+    add_output_args,
+    command,
+    emit,
+    finite,
+    given,
+    group,
+    progress,
+)
 from runlab.experiments.registry import BID_SCENARIOS
 
 
@@ -33,7 +42,10 @@ def _cmd_max_down_force(args: argparse.Namespace) -> int:
     from runlab.experiments.registry import study
 
     st = study("max-down-force")
-    cfg = st.config(fast=args.fast)
+    # Only the conditions typed replace the (full or fast) config's own.
+    typed = {k: getattr(args, k) for k in (*READING_FLAGS, "touchdown_guard")
+             if given(args, _flag(k))}
+    cfg = dataclasses.replace(st.config(fast=args.fast), **typed)
     total = max(1, math.ceil(math.log2((cfg.hi - cfg.lo) / cfg.tol)))
     with progress(total, "bisection", not args.json) as update:
         result = st.run(config=cfg, progress=update)
@@ -42,11 +54,31 @@ def _cmd_max_down_force(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.summary, indent=2))
     else:
+        c = result.summary["conditions"]
         print(f"max continuous downward force: {result.summary['max_down_force_N']:.1f} N "
-              f"(paper: about 750 N)")  # fmt: skip
+              f"(paper: about 750 N); speed {c['speed_m_per_s']:g} m/s, force from "
+              f"{c['t_on_s']:g} s for {c['hold_s']:g} s then {c['after_s']:g} s without, "
+              f"{c['touchdown_guard']} touchdown, failure below "
+              f"{c['failure_height_m']:g} m")  # fmt: skip
         for kind, path in paths.items():
             print(f"{kind}: {path}")
     return 0
+
+
+#: The test conditions of ``bid max-down-force`` (the readings of Sec. IV), as flags:
+#: ``name -> (help, unit)``. Their defaults are those of the (full or fast) config, so a flag
+#: applies only when typed; ``max_down_force.Config`` checks the values.
+READING_FLAGS = {"speed": ("joystick forward speed [default: 0, hop in place]", "m/s"),
+                 "t_on": ("force onset [default: 0.5]", "s"),
+                 "hold": ("force duration [default: 10, --fast 2]", "s"),
+                 "after": ("unperturbed running after the force [default: 0]", "s"),
+                 "failure_height": ("CoM height above the floor that counts as a fall "
+                                    "[default: 0, the simulator's failures only]",
+                                    "m")}  # fmt: skip
+
+
+def _flag(name: str) -> str:
+    return "--" + name.replace("_", "-")
 
 
 def add_commands(sub) -> None:
@@ -64,3 +96,10 @@ def add_commands(sub) -> None:
     mdf.add_argument("--plot", help="figure path [default: OUT/bid_max_down_force.png]")
     add_output_args(mdf)
     mdf.add_argument("--fast", action="store_true", help="2 s hold, 25 N tolerance")
+    for name, (text, unit) in READING_FLAGS.items():
+        mdf.add_argument(_flag(name), type=finite(_flag(name)),
+                         help=text.replace(" [default", f" [{unit}] [default", 1),
+                         metavar=unit.upper().replace("/", "_PER_"))  # fmt: skip
+    mdf.add_argument("--touchdown-guard", choices=("predicted", "desired"),
+                     help="touchdown rule: Eq. 7 from the state, or the fixed z_floor + dz_TD "
+                          "(Sec. III-A literally) [default: predicted]")  # fmt: skip

@@ -71,18 +71,25 @@ def _push(axis: str) -> Callable[[ModuleType, bool], Any]:
     return lambda mod, quick: mod.fast(axis) if quick else mod.Config(axis=axis)
 
 
+def _biped_run(mod: ModuleType, quick: bool) -> Any:
+    return mod.BipedRunConfig(steps=3 if quick else 50)
+
+
 def _transient(mod: ModuleType, quick: bool) -> Any:
     return mod.BipedRunConfig(schedule="transient", steps=4 if quick else 50)
 
 
 STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("slip-demo", SECER_CINAR, _SC + "slip_demo", "slip_demo"),
+    Study("biped-run", SECER_CINAR, _SC + "biped_run", "biped_run", _biped_run),
     Study("biped-transient", SECER_CINAR, _SC + "biped_run", "biped_transient", _transient),
     Study("trunk-on-off", SECER_CINAR, _SC + "trunk_on_off", "biped_trunk_on_off"),
     Study("fig4-sweep", SECER_CINAR, _SC + "fig4_sweep", "biped_sweep"),
     Study("fig4-compare", SECER_CINAR, _SC + "fig4_sweep", "biped_sweep_compare",
           _named("COMPARE", "COMPARE_FAST")),
     Study("fig5-compare", SECER_CINAR, _SC + "fig5_compare", "biped_compare"),
+    Study("robustness", SECER_CINAR, _SC + "robustness", "biped_robustness"),
+    Study("plant-compare", SECER_CINAR, _SC + "plant_compare", "biped_plants"),
     Study("accelerate", ENGLSBERGER, _EN + "accelerate", "bid_accelerate"),
     Study("joystick", ENGLSBERGER, _EN + "joystick", "bid_joystick"),
     Study("push-x", ENGLSBERGER, _EN + "push", "bid_push_x", _push("x")),

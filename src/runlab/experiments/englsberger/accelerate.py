@@ -4,8 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from runlab.bid.steering import Piecewise
-from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
+from runlab.experiments.englsberger.common import (
+    BIDConfig,
+    ScenarioResult,
+    base_summary,
+    joystick_frame_touchdowns,
+)
 from runlab.parameters import param
 
 
@@ -22,7 +29,9 @@ FAST = Config(t_phase=0.6)
 
 
 def run(config: Config = FULL) -> ScenarioResult:
-    """Simulate three phases of ``t_phase`` each; summary adds peak leg forces per phase."""
+    """Simulate three phases of ``t_phase`` each; the summary adds the peak leg force and,
+    at each touchdown of the last phase, ``|xdot - xdot_joystick|`` [m/s] (the gait
+    settling on its period)."""
     c = config
     joy = Piecewise((0.0, c.t_phase, 2 * c.t_phase),
                     ((c.forward, 0.0, 0.0), (-c.forward, 0.0, 0.0), (0.0, 0.0, 0.0)))  # fmt: skip
@@ -30,6 +39,9 @@ def run(config: Config = FULL) -> ScenarioResult:
     s = base_summary(r, "accelerate")
     s["peak_leg_force_N"] = float(abs(r.force_leg).max()) if r.t.size else 0.0
     s["final_speed_m_per_s"] = float(r.vel[-1, 0]) if r.t.size else None
+    last = r.stances["t_td"] >= 2 * c.t_phase
+    rel = joystick_frame_touchdowns(r)[last]
+    s["final_phase_td_speed_error_m_per_s"] = [float(v) for v in np.abs(rel[:, 3])]
     return ScenarioResult(c, r, s)
 
 

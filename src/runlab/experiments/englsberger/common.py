@@ -11,7 +11,8 @@ from runlab.bid.simulate import BIDRun
 from runlab.experiments.result import Result as ScenarioResult
 from runlab.parameters import param, validate
 
-__all__ = ["BIDConfig", "ScenarioResult", "base_summary", "stride_periodicity", "sway_targets"]
+__all__ = ["BIDConfig", "ScenarioResult", "base_summary", "joystick_frame_touchdowns",
+           "stride_periodicity", "sway_targets"]
 
 
 @dataclass(frozen=True)
@@ -49,6 +50,19 @@ def sway_targets(run: BIDRun) -> np.ndarray:
     h = run.ref_heading[k] + run.joystick[k, 2] * tau
     side = np.where(st["leg"] == 0, 1.0, -1.0)
     return nom + (side * p.dx_com_TD)[:, None] * np.stack([-np.sin(h), np.cos(h)], axis=1)
+
+
+def joystick_frame_touchdowns(run: BIDRun) -> np.ndarray:
+    """Touchdown states ``(S, 6)`` relative to the joystick: ``Delta x``, ``Delta y`` (from
+    the nominal CoM extrapolated to the touchdown time), ``z`` and the rates less the
+    joystick's velocity (Fig. 9's axes)."""
+    st = run.stances
+    rel = st["td_state"].copy()
+    if run.t.size:
+        k = np.minimum((st["t_td"] / run.dt).astype(int), run.t.size - 1)
+        rel[:, :2] -= run.ref_pos[k] + run.joystick[k, :2] * (st["t_td"] - run.t[k])[:, None]
+        rel[:, 3:5] -= run.joystick[k, :2]
+    return rel
 
 
 def stride_periodicity(states: np.ndarray) -> dict:

@@ -4,14 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from runlab.bid.plant import WindowForce
 from runlab.bid.steering import constant
 from runlab.experiments.englsberger.common import (
     BIDConfig,
     ScenarioResult,
     base_summary,
+    joystick_frame_touchdowns,
     stride_periodicity,
 )
 from runlab.parameters import choice_param, param
@@ -51,11 +50,7 @@ def run(config: Config = FULL) -> ScenarioResult:
                  external_force=WindowForce(tuple(f), c.window, 2 * c.window))  # fmt: skip
     s = base_summary(r, f"push-{c.axis}")
     st = r.stances
-    k = np.minimum((st["t_td"] / r.dt).astype(int), max(r.t.size - 1, 0))
-    rel = st["td_state"].copy()
-    if r.t.size:
-        rel[:, :2] -= r.ref_pos[k] + r.joystick[k, :2] * (st["t_td"] - r.t[k])[:, None]
-        rel[:, 3:5] -= r.joystick[k, :2]
+    rel = joystick_frame_touchdowns(r)
     per = {}
     offs = {}
     for i, name in enumerate(WINDOWS):

@@ -37,6 +37,21 @@ class Result:
     summary: dict
 
 
+def secant_stiffness_ratio(compression: np.ndarray, force: np.ndarray) -> float:
+    """How linear the loading branch of force over compression is (Fig. 10).
+
+    The secant stiffness at the largest compression ``c_max`` over the secant stiffness at
+    ``c_max / 2``, on the branch from touchdown to ``c_max``: 1 for a linear spring, below 1
+    for a degressive (softening) one, above 1 for a progressive one.
+    """
+    i = int(np.argmax(compression))
+    c_max = float(compression[i])
+    if i < 2 or not c_max > 0:
+        return float("nan")
+    half = float(np.interp(0.5 * c_max, compression[: i + 1], force[: i + 1]))
+    return float((force[i] / c_max) / (half / (0.5 * c_max)))
+
+
 def run(config: Config = FULL) -> Result:
     c = config
     curves, runs, fell, reasons, steps, wall, sim = [], [], False, None, 0, 0.0, 0.0
@@ -63,6 +78,7 @@ def run(config: Config = FULL) -> Result:
                        "compression": length[0] - length, "force": f,
                        "magnitude": mag})  # fmt: skip
         rows.append({"speed_m_per_s": v, "peak_force_N": float(mag.max()),
+                     "secant_stiffness_ratio": secant_stiffness_ratio(length[0] - length, mag),
                      "peak_fz_N": float(f[:, 2].max()),
                      "peak_fx_N": float(np.abs(f[:, 0]).max()),
                      "max_compression_m": float((length[0] - length).max()),

@@ -96,7 +96,7 @@ class Result:
     summary: dict
 
 
-def _cell(cfg: SweepConfig, rc: biped_run.BipedRunConfig, s: dict) -> dict:
+def cell_row(cfg: SweepConfig, rc: biped_run.BipedRunConfig, s: dict) -> dict:
     pitch = np.abs(s["apex_pitch_deg"][cfg.settle:])
     return {
         "speed_m_per_s": rc.speed, "link_mass_kg": rc.robot.link_mass,
@@ -117,9 +117,15 @@ def run(config: SweepConfig = FULL, progress: Callable[[int], None] | None = Non
         **grid: Any) -> Result:  # fmt: skip
     """Run every (link mass, speed) cell; ``config.jobs > 1`` runs cells in worker processes.
     ``grid`` goes to :func:`runlab.sweep.run_grid` (``store``, ``resume``, ``scheduler``)."""
+    summaries = sweep(biped_run, config.cells(), jobs=config.jobs, progress=progress, **grid)
+    return assemble(config, summaries)
+
+
+def assemble(config: SweepConfig, summaries: list[dict]) -> Result:
+    """The grid's result from the :mod:`biped_run` summaries of ``config.cells()``, in
+    order (for callers that run the cells themselves)."""
     cells = config.cells()
-    summaries = sweep(biped_run, cells, jobs=config.jobs, progress=progress, **grid)
-    rows = [_cell(config, rc, s) for rc, s in zip(cells, summaries, strict=True)]
+    rows = [cell_row(config, rc, s) for rc, s in zip(cells, summaries, strict=True)]
     summary = {
         "config": {"speeds_m_per_s": list(config.speeds),
                    "link_masses_kg": list(config.link_masses),

@@ -78,7 +78,7 @@ class Result:
     summary: dict
 
 
-def _row(rc: biped_run.BipedRunConfig, s: dict) -> dict:
+def row(rc: biped_run.BipedRunConfig, s: dict) -> dict:
     pitch = np.abs(np.asarray(s["apex_pitch_deg"][1:], dtype=float))
     return {
         "plant": rc.sim.plant, "controller": rc.strategy,
@@ -99,9 +99,13 @@ def _row(rc: biped_run.BipedRunConfig, s: dict) -> dict:
 
 def run(config: CompareConfig = FULL, progress: Callable[[int], None] | None = None) -> Result:
     """Run every cell; the summary has ``rows`` (one per cell) and ``all_completed``."""
-    cells = config.cells()
-    summaries = sweep(biped_run, cells, jobs=config.jobs, progress=progress)
-    rows = [_row(rc, s) for rc, s in zip(cells, summaries, strict=True)]
+    return assemble(config, sweep(biped_run, config.cells(), jobs=config.jobs,
+                                  progress=progress))  # fmt: skip
+
+
+def assemble(config: CompareConfig, summaries: list[dict]) -> Result:
+    """The comparison from the :mod:`biped_run` summaries of ``config.cells()``, in order."""
+    rows = [row(rc, s) for rc, s in zip(config.cells(), summaries, strict=True)]
     return Result(config, {"config": {"speeds_m_per_s": list(config.speeds),
                                       "apex_height_m": config.apex_height,
                                       "steps": config.steps,
@@ -109,17 +113,18 @@ def run(config: CompareConfig = FULL, progress: Callable[[int], None] | None = N
                            "rows": rows, "all_completed": all(not r["fell"] for r in rows)})
 
 
+def cell(r: dict) -> str:
+    """One run of the table: strides, largest apex pitch, apex errors, COM tracking RMS."""
+    if r["fell"]:
+        return f"fell at {r['steps_completed']} ({r['failure_reason']})"
+    return (f"{r['steps_completed']}, {r['max_apex_pitch_deg']:.2f} deg, "
+            f"{1e3 * r['apex_height_error_max_m']:.1f} mm / "
+            f"{1e3 * r['apex_speed_error_max_m_per_s']:.1f} mm/s, "
+            f"{1e3 * r['com_tracking_rms_m']:.2f} mm")  # fmt: skip
+
+
 def table(summary: dict) -> str:
     """A Markdown table: one line per (controller, speed), the two plants side by side."""
-
-    def cell(r: dict) -> str:
-        if r["fell"]:
-            return f"fell at {r['steps_completed']} ({r['failure_reason']})"
-        return (f"{r['steps_completed']}, {r['max_apex_pitch_deg']:.2f} deg, "
-                f"{1e3 * r['apex_height_error_max_m']:.1f} mm / "
-                f"{1e3 * r['apex_speed_error_max_m_per_s']:.1f} mm/s, "
-                f"{1e3 * r['com_tracking_rms_m']:.2f} mm")  # fmt: skip
-
     lines = ["| controller | speed [m/s] | runlab | MuJoCo | MuJoCo foot sink / slip [mm] |",
              "| --- | --- | --- | --- | --- |"]
     rows = summary["rows"]

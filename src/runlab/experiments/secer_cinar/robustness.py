@@ -97,6 +97,10 @@ class RobustnessConfig:
                                    f"{kind} in [0, {top:g}] for {self.disturbance}")  # fmt: skip
 
 
+FULL = RobustnessConfig()
+FAST = RobustnessConfig(disturbance="ground-step", magnitude=0.05, seeds=2, steps=12)
+
+
 def model_error(robot: BipedParams, magnitude: float, seed: int) -> BipedParams:
     """The controller's model for ``seed``: trunk mass, trunk inertia and link mass each
     scaled by ``1 + s magnitude`` with a random sign ``s``."""
