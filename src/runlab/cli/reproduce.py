@@ -48,7 +48,7 @@ def add_commands(sub) -> None:
                     "OUT/report/index.html (static, images beside it) and "
                     "OUT/report/summary.json. Studies: " + ", ".join(NAMES) + ".")  # fmt: skip
     ap.add_argument("--fast", action="store_true",
-                    help="shorter grids and fewer seeds (about a minute on 2 cores)")
+                    help="shorter grids and fewer seeds (under a minute on 2 cores)")
     ap.add_argument("--only", nargs="+", metavar="NAME", help="run only these studies")
     ap.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                     help="run the points on this Dask distributed scheduler (its workers must "
