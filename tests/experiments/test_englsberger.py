@@ -32,7 +32,9 @@ def test_scenario_fast(name, tmp_path):
     if name in OWN:
         assert s[OWN[name]] is not None
     json.dumps(s)
-    assert save(mod.plot(result), tmp_path / "f.png").stat().st_size > 5_000
+    figs = mod.plot(result)
+    for k, fig in (figs.items() if isinstance(figs, dict) else [("f", figs)]):
+        assert save(fig, tmp_path / f"{k}.png").stat().st_size > 5_000
 
 
 def test_cmp_deviation_and_pushes_are_sane():

@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 
 from fuzz.harness import floats, integer, number, vector, wrong
 from runlab import bid, biped, slip, tslip
+from runlab.bid import terrain
 
 _SLIP = st.one_of(st.just(slip.SlipParams.human()), st.just(slip.SlipParams.robot()),
                   st.builds(lambda m, k, l0: _try(slip.SlipParams, mass=m, stiffness=k,
@@ -164,6 +165,13 @@ TARGETS = {
         st.one_of(st.none(), number(-1, 1)), st.one_of(st.none(), integer(2, 50))), 1),
     "bid.plan_preview": (bid.plan_preview, st.tuples(_BID, vector(3, -2, 2), vector(3, -3, 3)), 1),
     "bid.simulate": (bid.simulate, st.tuples(_BID, number(0.01, 0.3), number(1e-4, 1e-2)), 1),
+    "bid.simulate_world": (bid.simulate_world, st.tuples(_BID, number(0.01, 0.2),
+                                                         number(1e-4, 1e-2)), 1),
+    "bid.LegLimits": (bid.LegLimits, st.tuples(number(0.1, 3), number(10, 1e4),
+                                               number(0.1, 50)), 1),
+    "bid.terrain.Steps": (terrain.Steps, st.tuples(vector(2, -5, 5), vector(3, -1, 1)), 1),
+    "bid.terrain.Stone": (terrain.Stone, st.tuples(number(-5, 5), number(-1, 1),
+                                                   number(-1, 1), number(0.01, 1)), 1),
 }
 
 #: Python-level wrong arguments every target must refuse too (floats is any float).

@@ -8,7 +8,10 @@ the dead-beat boundary conditions (Eqs. 8-20), focuses the leg forces on a point
 - :mod:`runlab.bid.controller`: :class:`BIDController`, the state machine (Sec. III-A) for
   any simulator;
 - :mod:`runlab.bid.plant`: the point mass with point-foot legs (Eq. 29) and disturbances;
-- :mod:`runlab.bid.simulate`: :func:`simulate`, the closed loop of the two.
+- :mod:`runlab.bid.simulate`: :func:`simulate`, the closed loop of the two;
+- beyond the paper: :mod:`runlab.bid.terrain` (height maps, stepping stones) and
+  :mod:`runlab.bid.world` (:func:`simulate_world`: known and unforeseen terrain, stepping
+  stones, a disturbance observer, leg limits).
 """
 
 
@@ -25,6 +28,10 @@ _EXPORTS = {
     "simulate": "runlab.bid.simulate",
     "InfeasiblePlan": "runlab.bid.vertical",
     "plan_vertical": "runlab.bid.vertical",
+    "LegLimits": "runlab.bid.world",
+    "WorldOptions": "runlab.bid.world",
+    "WorldRun": "runlab.bid.world",
+    "simulate_world": "runlab.bid.world",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 

@@ -83,6 +83,7 @@ def horizontal_coefficients(
     pz: np.ndarray,
     z_floor: float,
     g: float,
+    acc: float,
     n: int,
     out: np.ndarray,
 ) -> tuple[int, float, float]:
@@ -92,6 +93,12 @@ def horizontal_coefficients(
     ``pz`` is not positive inside the stance, so the CMP is undefined); ``mean_cmp`` is the
     mean CMP ``chi_int_bar`` (Eq. 22, the foot target) and ``rms_dev`` the RMS deviation of
     the CMP from it over the ``n`` evaluation times (the square root of Eq. 25).
+
+    ``acc`` [m/s^2] is a known constant external acceleration along ``chi`` (0 in the
+    paper; a disturbance estimate divided by the mass otherwise). The leg force then
+    vanishes at touchdown and take-off when ``chiddot = acc`` there (``c2 = acc / 2``), the
+    flight to the next touchdown adds ``acc T_f^2 / 2`` (Eq. 18) and the CMP is that of the
+    leg force, ``m (chiddot - acc)``. ``g`` is then the effective vertical gravity.
     """
     T = T_s
     T2 = T * T
@@ -100,7 +107,10 @@ def horizontal_coefficients(
     e3 = T3 + 3.0 * T_f * T2
     e4 = T3 * T + 4.0 * T_f * T3
     e5 = T3 * T2 + 5.0 * T_f * T3 * T
-    rhs = chi_td2 - chi_td - chidot_td * (T + T_f)
+    c2 = 0.5 * acc
+    # With c2 = acc / 2 the row zddot(T_s) = acc keeps a zero right-hand side for (c3, c4, c5).
+    rhs = (chi_td2 - 0.5 * acc * T_f * T_f) - chi_td - chidot_td * (T + T_f)
+    rhs -= c2 * (T2 + 2.0 * T * T_f)
     # Rows 4 and 5 restricted to (c3, c4): [[6T, 12T^2], [e3, e4]].
     a11 = 6.0 * T
     a12 = 12.0 * T2
@@ -127,7 +137,9 @@ def horizontal_coefficients(
         h = (quartic(pz, t, 0) - z_floor) / fz
         t2 = t * t
         t3 = t2 * t
-        a = chi_td + chidot_td * t + q3 * t3 + q4 * t3 * t - h * (6.0 * q3 * t + 12.0 * q4 * t2)
+        # chi - h (chiddot - acc); the c2 t^2 term's own chiddot is acc, so it cancels there
+        a = (chi_td + chidot_td * t + c2 * t2 + q3 * t3 + q4 * t3 * t
+             - h * (6.0 * q3 * t + 12.0 * q4 * t2))  # fmt: skip
         b = r3 * t3 + r4 * t3 * t + t3 * t2 - h * (6.0 * r3 * t + 12.0 * r4 * t2 + 20.0 * t3)
         sa += a
         sb += b
@@ -142,7 +154,7 @@ def horizontal_coefficients(
     s = -cab / cbb if cbb > 0.0 else 0.0  # vertex of the quadratic (25), i.e. Eq. (27)
     out[0] = chi_td
     out[1] = chidot_td
-    out[2] = 0.0
+    out[2] = c2
     out[3] = q3 + s * r3
     out[4] = q4 + s * r4
     out[5] = s
@@ -216,7 +228,7 @@ def plan_horizontal(
         raise InvalidParameter("n", n, f"an integer in [2, {MAX_CMP_TIMES}]")
     out = np.empty(6)
     status, _, _ = horizontal_coefficients(p.T_s, vals[3], vals[0], vals[1], vals[2], pz, zf,
-                                           p.g, n, out)  # fmt: skip
+                                           p.g, 0.0, n, out)  # fmt: skip
     if status:
         raise InfeasiblePlan(
             "infeasible_horizontal_plan",

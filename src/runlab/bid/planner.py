@@ -115,41 +115,76 @@ def preview_kernel(
     then executes); otherwise it is a flight state and TD1 is predicted by Eqs. (5)-(7).
     ``nom_*``, ``phi`` and ``yaw`` are the joystick's nominal CoM, velocity, heading and yaw
     rate at ``t_now``; ``side1`` is the side of the next stance leg (+1 left, -1 right).
+    The paper's case of :func:`preview_general`: one flat floor, no known external force,
+    the joystick's targets.
     """
-    z_apex = z_floor + dz_apex
+    return preview_general(
+        x, y, z, vx, vy, vz, t_now, at_td, nom_x, nom_y, nom_vx, nom_vy, phi, yaw, side1,
+        T_s, g, z_floor, z_floor, z_floor, dz_apex, dz_TD, d_min, sway, n,
+        0.0, 0.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, pv,
+    )  # fmt: skip
+
+
+@jit
+def preview_general(
+    x, y, z, vx, vy, vz, t_now, at_td, nom_x, nom_y, nom_vx, nom_vy, phi, yaw, side1,
+    T_s, g, zf1, zf2, zf3, dz_apex, dz_TD, d_min, sway, n,
+    ax, ay, az, explicit, tx2, ty2, tx3, ty3, pv,
+):  # fmt: skip
+    """:func:`preview_kernel` on uneven ground, under a known force, toward given targets.
+
+    - ``zf1``, ``zf2``, ``zf3`` [m]: the floor under stance 1 (TD1), stance 2 (TD2) and at
+      TD3. Each flight's apex target is ``dz_apex`` above the higher of the floors it leaves
+      and lands on (Eq. 15), its touchdown height comes from the floor it lands on (Eq. 7),
+      and each stance's CMP (Eq. 21) lies on its own floor.
+    - ``ax``, ``ay``, ``az`` [m/s^2]: a known constant external acceleration (a force
+      estimate over the mass). Flights are ballistic under ``g`` plus it (Eqs. 3-7 with the
+      effective gravity ``g - az`` and horizontal ``ax``, ``ay``), and the plans leave the leg
+      force zero at touchdown and take-off.
+    - ``explicit``: the CoM targets at TD2 and TD3 are ``(tx2, ty2)``, ``(tx3, ty3)`` [m]
+      instead of the joystick's (stepping stones: targets that put the feet on stones).
+    """
+    ge = g - az
     if at_td:
         z1, dt1, vz1 = z, 0.0, vz
     else:
-        z1, dt1, vz1 = predict_touchdown(z, vz, z_floor, dz_TD, d_min, g)
-        if not z1 > z_floor:
+        z1, dt1, vz1 = predict_touchdown(z, vz, zf1, dz_TD, d_min, ge)
+        if not z1 > zf1:
             return _failed(pv, TOUCHDOWN_BELOW_FLOOR)
     pv[PV_DT_TD1] = dt1
-    x1 = x + vx * dt1
-    y1 = y + vy * dt1
+    x1 = x + vx * dt1 + 0.5 * ax * dt1 * dt1
+    y1 = y + vy * dt1 + 0.5 * ay * dt1 * dt1
+    vx1 = vx + ax * dt1
+    vy1 = vy + ay * dt1
     pv[PV_X_TD1] = x1
     pv[PV_X_TD1 + 1] = y1
     pv[PV_X_TD1 + 2] = z1
-    pv[PV_V_TD1] = vx
-    pv[PV_V_TD1 + 1] = vy
+    pv[PV_V_TD1] = vx1
+    pv[PV_V_TD1 + 1] = vy1
     pv[PV_V_TD1 + 2] = vz1
     # Stance 1, vertical, and the flight to TD2; then stance 2 and the flight to TD3.
     pz1 = pv[PV_PZ1 : PV_PZ1 + 5]
     pz2 = pv[PV_PZ2 : PV_PZ2 + 5]
-    ok, z2, tf1, vz2 = _stance_then_flight(T_s, g, z1, vz1, z_apex, z_floor, dz_TD, d_min, pz1)
+    # A flight's apex is dz_apex above the higher of its two floors: onto a platform above
+    # the one it lands on, off one above the one it leaves (an apex below take-off has no
+    # plan).
+    ok, z2, tf1, vz2 = _stance_then_flight(T_s, ge, z1, vz1, max(zf1, zf2) + dz_apex, zf2,
+                                           dz_TD, d_min, pz1)  # fmt: skip
     if not ok:
         return _failed(pv, INFEASIBLE_VERTICAL)
     pv[PV_TF1] = tf1
-    ok, _, tf2, _ = _stance_then_flight(T_s, g, z2, vz2, z_apex, z_floor, dz_TD, d_min, pz2)
+    ok, _, tf2, _ = _stance_then_flight(T_s, ge, z2, vz2, max(zf2, zf3) + dz_apex, zf3, dz_TD,
+                                        d_min, pz2)  # fmt: skip
     if not ok:
         return _failed(pv, INFEASIBLE_VERTICAL)
     pv[PV_TF2] = tf2
-    # Joystick targets at TD2 and TD3 (Sec. III-G).
     d2 = dt1 + T_s + tf1
     d3 = d2 + T_s + tf2
     pv[PV_T_TD2] = t_now + d2
     pv[PV_T_TD3] = t_now + d3
-    tx2, ty2 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d2, -side1, sway)
-    tx3, ty3 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d3, side1, sway)
+    if not explicit:  # joystick targets at TD2 and TD3 (Sec. III-G)
+        tx2, ty2 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d2, -side1, sway)
+        tx3, ty3 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d3, side1, sway)
     pv[PV_TARGET2] = tx2
     pv[PV_TARGET2 + 1] = ty2
     pv[PV_TARGET3] = tx3
@@ -159,14 +194,16 @@ def preview_kernel(
     py1 = pv[PV_PY1 : PV_PY1 + 6]
     px2 = pv[PV_PX2 : PV_PX2 + 6]
     py2 = pv[PV_PY2 : PV_PY2 + 6]
-    s, fx1, rx = horizontal_coefficients(T_s, tf1, x1, vx, tx2, pz1, z_floor, g, n, px1)
+    s, fx1, rx = horizontal_coefficients(T_s, tf1, x1, vx1, tx2, pz1, zf1, ge, ax, n, px1)
     if s:
         return _failed(pv, s)
-    s, fy1, ry = horizontal_coefficients(T_s, tf1, y1, vy, ty2, pz1, z_floor, g, n, py1)
+    s, fy1, ry = horizontal_coefficients(T_s, tf1, y1, vy1, ty2, pz1, zf1, ge, ay, n, py1)
     _, vxto = chi_takeoff(T_s, px1)
     _, vyto = chi_takeoff(T_s, py1)
-    s2, fx2, _ = horizontal_coefficients(T_s, tf2, tx2, vxto, tx3, pz2, z_floor, g, n, px2)
-    s2, fy2, _ = horizontal_coefficients(T_s, tf2, ty2, vyto, ty3, pz2, z_floor, g, n, py2)
+    s2, fx2, _ = horizontal_coefficients(T_s, tf2, tx2, vxto + ax * tf1, tx3, pz2, zf2, ge, ax,
+                                         n, px2)  # fmt: skip
+    s2, fy2, _ = horizontal_coefficients(T_s, tf2, ty2, vyto + ay * tf1, ty3, pz2, zf2, ge, ay,
+                                         n, py2)  # fmt: skip
     if s2:
         return _failed(pv, s2)
     pv[PV_FOOT1] = fx1

@@ -85,7 +85,9 @@ def add_commands(sub) -> None:
     """The ``bid`` command group."""
     bsub = group(sub, "bid", "3D point-mass running with the BID controller")
     run = command(bsub, "run", "run one BID scenario (figure + JSON summary)", _cmd_run,
-                  "Run a scenario of Englsberger et al. (Figs. 7-12) on the point-mass biped.")
+                  "Run a scenario of Englsberger et al. (Figs. 6-12, Sec. IV) or beyond the paper "
+                  "(terrain, stepping stones, a platform, an observer, leg limits) on the "
+                  "point-mass biped.")
     run.add_argument("--scenario", required=True, choices=sorted(BID_SCENARIOS),
                      help="which study to run")  # fmt: skip
     run.add_argument("--plot", help="figure path [default: OUT/bid_<scenario>.png]")

@@ -100,11 +100,19 @@ STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("cmp-deviation", ENGLSBERGER, _EN + "cmp_deviation", "bid_cmp_deviation"),
     Study("max-down-force", ENGLSBERGER, _EN + "max_down_force", "bid_max_down_force"),
     Study("fig6-free-parameter", ENGLSBERGER, _EN + "fig6_free_parameter", "bid_fig6"),
+    Study("stepping-stones", ENGLSBERGER, _EN + "stepping_stones", "bid_stepping_stones"),
+    Study("terrain-unknown", ENGLSBERGER, _EN + "terrain_unknown", "bid_terrain_unknown"),
+    Study("platform-jump", ENGLSBERGER, _EN + "platform_jump", "bid_platform_jump"),
+    Study("push-observer", ENGLSBERGER, _EN + "push_observer", "bid_push_observer"),
+    Study("limits", ENGLSBERGER, _EN + "limits", "bid_limits"),
 )}  # fmt: skip
 
 #: The single-run BID scenarios of ``runlab bid run --scenario``.
 BID_SCENARIOS = ("accelerate", "cmp-deviation", "fig6-free-parameter", "joystick",
-                 "lateral-10kN", "push-x", "push-y", "push-z", "speeds")  # fmt: skip
+                 "lateral-10kN", "push-x", "push-y", "push-z", "speeds",
+                 # beyond the paper (runlab.bid.world)
+                 "stepping-stones", "terrain-unknown", "platform-jump", "push-observer",
+                 "limits")  # fmt: skip
 #: Those of them that plan one stance and simulate nothing (no control steps, no fall).
 PLANNING_STUDIES = ("fig6-free-parameter",)
 

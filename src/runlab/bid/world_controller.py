@@ -1,0 +1,284 @@
+"""The BID controller of :mod:`runlab.bid.world`: per-stance floors, targeted footholds and
+a known external force around the compiled planner (:func:`runlab.bid.planner.preview_general`).
+
+It mirrors :mod:`runlab.bid.controller` (the same planner, state machine, swing feet and
+leg-force command, Eqs. 28 and 1) and adds what :class:`runlab.bid.world.WorldOptions` asks
+for; the closed loop in :mod:`runlab.bid.world` drives it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from runlab.bid.flight import touchdown_height
+from runlab.bid.params import BIDParams
+from runlab.bid.planner import (
+    PV_DT_TD1,
+    PV_FOOT1,
+    PV_FOOT2,
+    PV_PX1,
+    PV_PY1,
+    PV_PZ1,
+    PV_SIZE,
+    PV_T_TD2,
+    PV_TARGET2,
+    PV_TARGET3,
+    preview_general,
+)
+from runlab.bid.poly import poly
+from runlab.bid.swing import SWING_CLEARANCE
+
+
+class WorldController:
+    """The BID controller with per-stance floors, targeted footholds and a force estimate.
+
+    It mirrors :mod:`runlab.bid.controller` (the same planner, state machine, swing and
+    leg-force command) with the floors, targets and known force of :class:`WorldOptions`.
+    """
+
+    def __init__(self, p: BIDParams, o, terrain, leg: int) -> None:
+        self.p, self.o, self.terrain = p, o, terrain
+        self.pv = np.zeros(PV_SIZE)
+        self.leg = leg  # stance leg in stance, next stance leg in flight
+        self.stance = False
+        self.k = 0  # index of the next (or current) stance
+        self.ts = 0.0
+        self.plan = np.zeros(17)
+        self.foot = np.zeros(3)
+        self.floor = p.z_floor  # floor under the current stance
+        self.belief = p.z_floor  # believed ground (unforeseen terrain)
+        self.feet = np.zeros((2, 3))
+        self.liftoff = np.zeros((2, 3))
+        self.t_liftoff = np.zeros(2)
+        self.target = np.zeros((2, 3))
+        self.t_arrive = np.zeros(2)
+        self.f_hat = np.zeros(3)
+        self.tick = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        self.projected = 0  # mean CMPs moved onto their stone (or floor, on a known map)
+        self.next_floor = None  # known map: the floor of the coming landing
+
+    # ---------------------------------------------------------------- planning
+    def floors(self) -> tuple[float, float, float]:
+        """Floors under stance 1, stance 2 and at TD3, as the controller knows them."""
+        o = self.o
+        if o.stones is not None:
+            st = o.stones
+            return st.stone(self.k).height, st.stone(self.k + 1).height, st.stone(
+                self.k + 2).height  # fmt: skip
+        if not o.known:
+            return self.belief, self.belief, self.belief
+        t = self.terrain
+        leg, other = self.leg, 1 - self.leg
+        t3 = self.pv[PV_TARGET3 : PV_TARGET3 + 2]
+        # The coming landing's floor was chosen when the last stance was planned (held for
+        # the flight: a target that drifts over an edge late must not switch it).
+        z1 = self.next_floor if self.next_floor is not None else t.height_at(*self.target[leg, :2])
+        if self.stance:
+            z1 = self.floor
+        return z1, t.height_at(*self.target[other, :2]), t.height_at(t3[0], t3[1])
+
+    def _run(self, s, t, at_td, zf, targets=None) -> int:
+        p, a = self.p, self.f_hat / self.p.m
+        t0, nx, ny, vx, vy, phi, yaw = self.tick
+        kk = t - t0
+        side = 1.0 if self.leg == 0 else -1.0
+        exp = targets is not None
+        tx2, ty2, tx3, ty3 = targets if exp else (0.0, 0.0, 0.0, 0.0)
+        return preview_general(
+            s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nx + vx * kk, ny + vy * kk, vx, vy,
+            phi + yaw * kk, yaw, side, p.T_s, p.g, zf[0], zf[1], zf[2], p.dz_apex, p.dz_TD,
+            p.d_apex_TD_min, p.dx_com_TD, p.n_cmp, a[0], a[1], a[2], exp, tx2, ty2, tx3, ty3,
+            self.pv,
+        )  # fmt: skip
+
+    def plan_from(self, s, t, at_td, zf, foot1=None, stones=None) -> int:
+        """Preview from state ``s`` on floors ``zf``; then re-target (the feet are affine in
+        the CoM targets at TD2 and TD3, so two extra plans give exact slopes):
+
+        - ``foot1`` [m] (2,): the CoM target at TD2 puts stance 1's mean CMP there;
+        - ``stones`` ``(S0, S1, S2)`` [m] (2,) each: stance 1's stone and the next two. The
+          target at TD2 puts stance 2's mean CMP on ``S1``, and the target at TD3 repeats
+          the CoM-to-foot offset for the stone after: scaled by the step-length ratio
+          ``(S2 - S1) / (S1 - S0)`` along x, mirrored along y (the CoM sways from foot to
+          foot). Stance 1's
+          own foot is then where its plan puts it (on its stone, when the previous steps
+          went to plan): constraining it as well leaves the CoM no freedom, and its
+          pendulum-like motion between fixed footholds grows from step to step.
+        """
+        status = self._run(s, t, at_td, zf)
+        if status or (foot1 is None and stones is None):
+            return status
+        pv = self.pv
+        base = np.array([pv[PV_TARGET2], pv[PV_TARGET2 + 1], pv[PV_TARGET3], pv[PV_TARGET3 + 1]])
+        f0 = pv[PV_FOOT1 : PV_FOOT1 + 4].copy()
+        slopes = []
+        for d in ((1.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 1.0)):
+            status = self._run(s, t, at_td, zf, tuple(base + np.array(d)))
+            if status:
+                return status
+            slopes.append(pv[PV_FOOT1 : PV_FOOT1 + 4] - f0)
+        d2, d3 = slopes  # feet (x1, y1, x2, y2) per metre of TD2 target, of TD3 target
+        t2, t3 = base[:2].copy(), base[2:].copy()
+        if foot1 is not None:
+            t2 = base[:2] + (np.asarray(foot1) - f0[:2]) / d2[:2]
+        else:
+            s0, s1, s2 = (np.asarray(v) for v in stones)
+            # t3 = c + sig t2: the CoM-to-foot offset at the next touchdown scaled with the
+            # step length along x (a longer step is a faster one), mirrored sideways (the CoM
+            # sways between the feet)
+            r = (s2[0] - s1[0]) / (s1[0] - s0[0]) if abs(s1[0] - s0[0]) > 1e-6 else 1.0
+            sig = np.array([r, -1.0])
+            c = s2 - sig * s1
+            t2 = (s1 - f0[2:] + d2[2:] * base[:2] - d3[2:] * (c - base[2:])) / (
+                d2[2:] + sig * d3[2:])  # fmt: skip
+            t3 = c + sig * t2
+        return self._run(s, t, at_td, zf, (t2[0], t2[1], t3[0], t3[1]))
+
+    def _stones(self):
+        st = self.o.stones
+        z, a, b = st.stone(self.k), st.stone(self.k + 1), st.stone(self.k + 2)
+        return (z.x, z.y), (a.x, a.y), (b.x, b.y)
+
+    def preview(self, s, t, at_td):
+        """Plan with this controller's floors and footholds; returns ``(status, floors)``.
+
+        On a known map the floors are looked up at the previewed feet, which depend on the
+        floors: re-planned until they agree (at most four plans)."""
+        o = self.o
+        zf = self.floors()
+        for _ in range(4):
+            if o.stones is not None:
+                return self.plan_from(s, t, at_td, zf, stones=self._stones()), zf
+            status = self.plan_from(s, t, at_td, zf)
+            if status or not o.known:
+                break
+            self._set_targets(t)
+            new = self.floors()
+            if new == zf:
+                break
+            zf = new
+        return status, zf
+
+    def _set_targets(self, t) -> None:
+        pv, leg, other = self.pv, self.leg, 1 - self.leg
+        self.target[leg, :2] = pv[PV_FOOT1 : PV_FOOT1 + 2]
+        self.target[other, :2] = pv[PV_FOOT2 : PV_FOOT2 + 2]
+        self.t_arrive[leg] = t + pv[PV_DT_TD1]
+        self.t_arrive[other] = pv[PV_T_TD2]
+
+    # ---------------------------------------------------------------- state machine
+    def control(self, t, s, tick) -> int:
+        """A control tick at ``t``: re-plan in flight, move the swing feet."""
+        self.tick = (t, *tick)
+        if self.stance:
+            return 0
+        status, zf = self.preview(s, t, False)
+        if status:
+            return status
+        self._set_targets(t)
+        self.target[self.leg, 2] = zf[0]
+        self.target[1 - self.leg, 2] = zf[1]
+        return 0
+
+    def swing(self, t, dt, limits) -> int:
+        """Move each swing foot toward its reference; returns the ticks capped by speed."""
+        capped = 0
+        for i in range(2):
+            if self.stance and i == self.leg:
+                continue
+            ref = swing_point(self.liftoff[i], self.t_liftoff[i], self.target[i],
+                               self.t_arrive[i], t)  # fmt: skip
+            if limits is not None:
+                step = ref - self.feet[i]
+                d = float(np.linalg.norm(step))
+                if d > limits.max_swing_speed * dt:
+                    ref = self.feet[i] + step * (limits.max_swing_speed * dt / d)
+                    capped += 1
+            self.feet[i] = ref
+        return capped
+
+    def guard(self, s) -> float:
+        """Touchdown height [m] of the flight guard (Eq. 7 on stance 1's floor)."""
+        p = self.p
+        zf = self.target[self.leg, 2]
+        ge = p.g - self.f_hat[2] / p.m
+        return zf + touchdown_height(s[2], s[5], zf, p.dz_TD, p.d_apex_TD_min, ge)
+
+    def touchdown(self, t, s, floor, foot_xy=None) -> int:
+        """Start stance at ``t``, state ``s``, on ``floor`` [m]; ``foot_xy``: where the foot
+        is (the stance is re-targeted to it), else it goes to the plan's mean CMP. On
+        stepping stones a mean CMP off its stone is moved onto it, 1 cm inside the edge
+        (the foot target projected onto the stone), and the stance re-targeted."""
+        o = self.o
+        if o.stones is None and not o.known:
+            self.belief = floor
+        zf = self.floors() if o.known else (floor, floor, floor)
+        zf = (floor, zf[1], zf[2])
+        if foot_xy is not None:
+            status = self.plan_from(s, t, True, zf, foot1=foot_xy)
+        elif o.stones is not None:
+            status = self.plan_from(s, t, True, zf, stones=self._stones())
+            stone = o.stones.stone(self.k)
+            f = self.pv[PV_FOOT1 : PV_FOOT1 + 2]
+            if not status and stone.margin(f[0], f[1]) < 0.0:
+                lim = max(stone.half - 0.01, 0.0)
+                inside = (stone.x + min(max(f[0] - stone.x, -lim), lim),
+                          stone.y + min(max(f[1] - stone.y, -lim), lim))  # fmt: skip
+                self.projected += 1
+                status = self.plan_from(s, t, True, zf, foot1=inside)
+        else:
+            status = self.plan_from(s, t, True, zf)
+            f = self.pv[PV_FOOT1 : PV_FOOT1 + 2]
+            project = getattr(self.terrain, "project", None)
+            if not status and o.known and project is not None and abs(
+                    self.terrain.height_at(f[0], f[1]) - floor) > 1e-12:  # fmt: skip
+                self.projected += 1  # the mean CMP left its floor: back onto it, 2 cm in
+                status = self.plan_from(s, t, True, zf, foot1=project(f[0], f[1], floor, 0.02))
+        if status:
+            return status
+        if o.known and o.stones is None:
+            self.next_floor = self.floors()[1]
+        pv = self.pv
+        self.plan[0:5] = pv[PV_PZ1 : PV_PZ1 + 5]
+        self.plan[5:11] = pv[PV_PX1 : PV_PX1 + 6]
+        self.plan[11:17] = pv[PV_PY1 : PV_PY1 + 6]
+        self.foot[:] = (pv[PV_FOOT1], pv[PV_FOOT1 + 1], floor)
+        self.floor = floor
+        other = 1 - self.leg
+        self.target[other, :2] = pv[PV_FOOT2 : PV_FOOT2 + 2]
+        self.t_arrive[other] = pv[PV_T_TD2]
+        self.feet[self.leg] = self.foot
+        self.stance = True
+        self.ts = 0.0
+        return 0
+
+    def leg_force(self, ts) -> np.ndarray:
+        """Commanded leg force [N], Eq. (28) with (1), less the known force ``f_hat``."""
+        p, pl = self.p, self.plan
+        acc = np.array([poly(pl[5:11], ts, 2), poly(pl[11:17], ts, 2), poly(pl[0:5], ts, 2)])
+        return p.m * (acc + np.array([0.0, 0.0, p.g])) - self.f_hat
+
+    def advance(self, t, h) -> bool:
+        """Advance the stance timer; take off at ``T_s``."""
+        self.ts += h
+        if not self.ts >= self.p.T_s - 1e-12:
+            return False
+        self.liftoff[self.leg] = self.foot
+        self.t_liftoff[self.leg] = t
+        self.leg = 1 - self.leg
+        self.stance = False
+        self.k += 1
+        return True
+
+
+def swing_point(start, t0, target, t1, t) -> np.ndarray:
+    """Swing-foot reference [m] from ``start`` (3,) at ``t0`` to ``target`` (3,) at ``t1``:
+    :mod:`runlab.bid.swing`'s smoothstep, with the height blended between the two floors."""
+    tau = (t - t0) / (t1 - t0) if t1 > t0 else 1.0
+    tau = min(max(tau, 0.0), 1.0)
+    sm = tau**3 * (10.0 - 15.0 * tau + 6.0 * tau * tau)
+    xy = start[:2] + (target[:2] - start[:2]) * sm
+    z = start[2] + (target[2] - start[2]) * sm + 16.0 * SWING_CLEARANCE * tau**2 * (1 - tau) ** 2
+    return np.array([xy[0], xy[1], z])
+
+

@@ -1,0 +1,237 @@
+"""BID beyond the paper (runlab.bid.world, runlab.bid.terrain): the second closed loop against
+the first, the per-step plan against an independent evaluation, and each extension."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from runlab.bid import BIDParams, simulate
+from runlab.bid.flight import touchdown_height
+from runlab.bid.planner import (
+    PV_DT_TD1,
+    PV_FOOT1,
+    PV_PX1,
+    PV_PY1,
+    PV_PZ1,
+    PV_SIZE,
+    PV_TARGET2,
+    PV_TF1,
+    PV_X_TD1,
+    preview_general,
+)
+from runlab.bid.plant import ConstantForce, WindowForce
+from runlab.bid.steering import constant
+from runlab.bid.terrain import Flat, SteppingStones, Steps, Stone, course, platform
+from runlab.bid.world import LegLimits, WorldOptions, simulate_world
+from runlab.errors import InvalidParameter
+
+P = BIDParams()
+
+
+@pytest.mark.parametrize("joy, duration", [(None, 3.0), (constant(2.0), 4.0)])
+def test_world_loop_reproduces_simulate_on_flat_ground(joy, duration):
+    a = simulate(P, duration=duration, joystick=joy)
+    b = simulate_world(P, duration, joystick=joy)
+    assert a.pos.shape == b.pos.shape
+    np.testing.assert_allclose(b.pos, a.pos, atol=1e-9)
+    np.testing.assert_allclose(b.vel, a.vel, atol=1e-9)
+    np.testing.assert_allclose(b.feet, a.feet, atol=1e-9)
+    np.testing.assert_allclose(b.stances["t_td"], a.stances["t_td"], atol=1e-12)
+
+
+def _poly(c, t, d=0):
+    return np.polynomial.polynomial.polyval(t, np.polynomial.polynomial.polyder(c, d))
+
+
+@settings(max_examples=40, derandomize=True, deadline=None)
+@given(z=st.floats(1.1, 1.4), vz=st.floats(-1.0, 1.0), vx=st.floats(-2.0, 2.0),
+       vy=st.floats(-0.5, 0.5), zf=st.tuples(*[st.floats(-0.2, 0.2)] * 3),
+       acc=st.tuples(st.floats(-2.0, 2.0), st.floats(-2.0, 2.0), st.floats(-1.0, 1.0)),
+       tgt=st.tuples(st.floats(0.0, 1.5), st.floats(-0.3, 0.3)))  # fmt: skip
+def test_per_step_floors_and_a_known_force_stay_dead_beat(z, vz, vx, vy, zf, acc, tgt):
+    """The preview's stance 1, evaluated independently (numpy polynomials, ballistic flights
+    under gravity plus the known acceleration), lands the next apex and touchdown on their
+    targets over each step's floor, and the leg force vanishes at touchdown and take-off."""
+    zf1, zf2, zf3 = zf
+    ax, ay, az = acc
+    pv = np.zeros(PV_SIZE)
+    status = preview_general(0.0, 0.0, zf1 + z, vx, vy, vz, 0.0, False, 0.0, 0.0, 0.0, 0.0,
+                             0.0, 0.0, 1.0, P.T_s, P.g, zf1, zf2, zf3, P.dz_apex, P.dz_TD,
+                             P.d_apex_TD_min, P.dx_com_TD, P.n_cmp, ax, ay, az, True,
+                             tgt[0], tgt[1], tgt[0] + 0.5, -tgt[1], pv)  # fmt: skip
+    assert status == 0
+    ge = P.g - az
+    # TD1: the flight from the state under the known acceleration, Eq. (7) on floor zf1
+    dt1 = pv[PV_DT_TD1]
+    z_td = zf1 + touchdown_height(zf1 + z, vz, zf1, P.dz_TD, P.d_apex_TD_min, ge)
+    assert zf1 + z + vz * dt1 - 0.5 * ge * dt1**2 == pytest.approx(z_td, abs=1e-9)
+    x1 = pv[PV_X_TD1 : PV_X_TD1 + 3]
+    assert x1[0] == pytest.approx(vx * dt1 + 0.5 * ax * dt1**2, abs=1e-12)
+    pz, px, py = pv[PV_PZ1 : PV_PZ1 + 5], pv[PV_PX1 : PV_PX1 + 6], pv[PV_PY1 : PV_PY1 + 6]
+    T = P.T_s
+    # leg force m (acc_plan - a) + m g e_z vanishes at touchdown and take-off
+    for ts in (0.0, T):
+        assert _poly(px, ts, 2) - ax == pytest.approx(0.0, abs=1e-9)
+        assert _poly(py, ts, 2) - ay == pytest.approx(0.0, abs=1e-9)
+        assert _poly(pz, ts, 2) + ge == pytest.approx(0.0, abs=1e-9)
+    # take-off, then the ballistic flight: apex over the higher floor, landing on target
+    zto, vzto = _poly(pz, T), _poly(pz, T, 1)
+    assert vzto > 0.0
+    apex = zto + vzto**2 / (2 * ge)
+    assert apex == pytest.approx(max(zf1, zf2) + P.dz_apex, abs=1e-9)
+    tf = pv[PV_TF1]
+    z2 = zto + vzto * tf - 0.5 * ge * tf**2
+    assert z2 == pytest.approx(zf2 + min(P.dz_TD, apex - zf2 - P.d_apex_TD_min), abs=1e-9)
+    for c, a, target in ((px, ax, tgt[0]), (py, ay, tgt[1])):
+        x2 = _poly(c, T) + _poly(c, T, 1) * tf + 0.5 * a * tf**2
+        assert x2 == pytest.approx(target, abs=1e-9)
+    assert np.all(np.isfinite(pv[PV_FOOT1 : PV_FOOT1 + 2]))
+    assert pv[PV_TARGET2] == tgt[0]
+
+
+def test_every_touchdown_on_the_course_lies_inside_its_stone():
+    from runlab.experiments.englsberger import stepping_stones as ss
+
+    r = ss.run(ss.FAST)
+    s = r.summary
+    assert not s["fell"] and s["touchdowns"] >= 4
+    assert s["touchdowns_on_stones"] == s["touchdowns"]
+    crs = ss.FAST.course()
+    for k, f in enumerate(r.run[0].stances["foot"]):
+        assert crs.stone(k).contains(f[0], f[1])
+        assert f[2] == crs.stone(k).height
+    assert s["min_edge_margin_m"] > 0.0
+    # plain BID at the same pace does not land on the stones: the extension is what does
+    assert s["plain_bid"]["touchdowns_on_stones"] < s["touchdowns"]
+
+
+def test_unforeseen_steps_no_fall_and_periodic_again_within_the_reported_strides():
+    from runlab.experiments.englsberger import terrain_unknown as tu
+    from runlab.experiments.englsberger.world_common import PERIODIC, floor_frame_touchdowns
+
+    cfg = tu.Config(edges=(2.0, 6.0), levels=(0.0, 0.1, 0.0), duration=10.0)
+    r = tu.run(cfg)
+    s = r.summary
+    assert not s["fell"]
+    assert s["height_changes_m"] == pytest.approx([0.1, -0.1])
+    assert s["early_touchdowns"] >= 1 and s["late_touchdowns"] >= 1
+    run = r.run[0]
+    rel = floor_frame_touchdowns(run)
+    floors = run.stances["floor"]
+    firsts = [i for i in range(1, floors.size) if abs(floors[i] - floors[i - 1]) > 1e-9]
+    ends = [*firsts[1:], floors.size]
+    for first, end, rec in zip(firsts, ends, s["recovery_strides"], strict=True):
+        assert rec is not None and rec <= 8
+        for i in range(first + rec, end):  # periodic from the reported stride on
+            assert np.linalg.norm(rel[i, :3] - rel[i - 2, :3]) < PERIODIC[0]
+            assert np.linalg.norm(rel[i, 3:] - rel[i - 2, 3:]) < PERIODIC[1]
+        # and not before it (the count is the first such stride)
+        i = first + rec - 1
+        if rec > 0:
+            assert (np.linalg.norm(rel[i, :3] - rel[i - 2, :3]) >= PERIODIC[0]
+                    or np.linalg.norm(rel[i, 3:] - rel[i - 2, 3:]) >= PERIODIC[1])  # fmt: skip
+
+
+@pytest.mark.parametrize("force", [(-50.0, 0.0, 0.0), (0.0, 0.0, -50.0), (30.0, -40.0, 0.0)])
+def test_observer_estimate_converges_to_a_constant_force(force):
+    tau = 0.1
+    r = simulate_world(P, 1.5, joystick=constant(1.0), vel0=(1.0, 0.0, 0.0),
+                       external_force=ConstantForce(force),
+                       options=WorldOptions(observer_tau=tau))  # fmt: skip
+    assert not r.fell
+    late = r.t > 10 * tau
+    err = np.linalg.norm(r.force_estimate[late] - np.array(force), axis=1)
+    assert err.max() < 0.05 * np.linalg.norm(force)
+
+
+def test_observer_removes_the_steady_offset_of_the_pushes():
+    from runlab.experiments.englsberger import push_observer as po
+
+    s = po.run(po.FAST).summary
+    assert s["steady_offset_no_observer_m"] > 0.05
+    assert s["steady_offset_m"] < 0.01
+    for axis in s["axes"].values():  # the transient is no worse with the observer
+        assert axis["with"]["transient_max_error_m"] <= axis["without"]["transient_max_error_m"]
+
+
+def _check_limits(r, lim: LegLimits):
+    f = np.linalg.norm(r.force_leg, axis=1)
+    assert f.max() <= lim.max_force * (1 + 1e-12)
+    loaded = (f > 0) & (r.phase == 1)
+    legs = np.linalg.norm(r.pos - r.feet[np.arange(r.t.size), r.leg], axis=1)
+    assert (legs[loaded] <= lim.max_length + 1e-9).all()
+    for leg in (0, 1):  # a swing foot never moves faster than allowed
+        step = np.linalg.norm(np.diff(r.feet[:, leg], axis=0), axis=1)
+        swing = (r.phase[1:] == 0) | (r.leg[1:] != leg)
+        assert (step[swing] <= lim.max_swing_speed * r.dt + 1e-9).all()
+
+
+@pytest.mark.parametrize("case", ["run3", "lateral", "down", "push"])
+def test_leg_limits_are_never_exceeded(case):
+    lim = LegLimits(max_length=1.2, max_force=3000.0, max_swing_speed=4.0)
+    kw = {"run3": dict(joystick=constant(3.0), vel0=(3.0, 0.0, 0.0)),
+          "lateral": dict(external_force=WindowForce((0.0, 10_000.0, 0.0), 0.0)),
+          "down": dict(external_force=WindowForce((0.0, 0.0, -1500.0), 0.5)),
+          "push": dict(joystick=constant(1.0), vel0=(1.0, 0.0, 0.0),
+                       external_force=WindowForce((-50.0, 0.0, 0.0), 0.5, 1.5))}[case]
+    r = simulate_world(P, 2.0, options=WorldOptions(limits=lim), **kw)
+    _check_limits(r, lim)
+    if case == "lateral":  # the limits bite: no 12 m legs any more
+        assert r.events["leg_overstretched"] > 0
+
+
+@pytest.mark.parametrize("height", [0.1, 0.3])
+def test_platform_jump_lands_and_jumps_off_on_its_apex_targets(height):
+    from runlab.experiments.englsberger import platform_jump as pj
+
+    s = pj.run(pj.Config(height=height, length=1.5, duration=6.0)).summary
+    assert not s["fell"] and s["landed"] and s["jumped_off"]
+    assert s["stances_on_platform"] >= 2
+    assert s["apex_error_m"] < 1e-3
+
+
+def test_terrain_models():
+    s = Steps((1.0, 2.0), (0.0, 0.2, -0.1))
+    assert [s.height_at(x, 0.0) for x in (0.5, 1.0, 1.5, 2.5)] == [0.0, 0.2, 0.2, -0.1]
+    assert s.margin(1.2, 0.0) == pytest.approx(0.2)
+    assert s.project(0.9, 0.3, 0.2, 0.05) == (pytest.approx(1.05), 0.3)
+    assert platform(1.0, 2.0, 0.3).height_at(1.5, 0.0) == pytest.approx(0.3)
+    stone = Stone(1.0, 0.0, 0.1, 0.05)
+    assert stone.contains(1.04, -0.05) and not stone.contains(1.06, 0.0)
+    assert stone.margin(1.02, 0.0) == pytest.approx(0.03)
+    crs = SteppingStones((stone,))
+    assert crs.height_at(1.0, 0.0) == 0.1 and crs.height_at(0.0, 0.0) == crs.pit
+    assert course(4).stone(10) == course(4).stones[-1]
+    assert Flat(0.2).height_at(5.0, 5.0) == 0.2 and math.isinf(Flat().margin(0.0, 0.0))
+    with pytest.raises(InvalidParameter, match="edges"):
+        Steps((2.0, 1.0), (0.0, 0.0, 0.0))
+    with pytest.raises(InvalidParameter, match="heights"):
+        Steps((1.0,), (0.0,))
+    with pytest.raises(InvalidParameter, match="known"):
+        WorldOptions(stones=crs, known=False)
+
+
+@pytest.mark.parametrize("name, keys", [
+    ("stepping-stones", ["touchdowns", "touchdowns_on_stones", "min_edge_margin_m",
+                         "max_touchdown_error_m"]),
+    ("terrain-unknown", ["height_changes_m", "recovery_strides"]),
+    ("platform-jump", ["platform_height_m", "landed", "apex_error_m"]),
+    ("push-observer", ["steady_offset_m", "steady_offset_no_observer_m"]),
+    ("limits", ["max_leg_length_m", "max_leg_force_N", "limit_leg_length_m",
+                "limit_leg_force_N"]),
+])  # fmt: skip
+def test_cli_scenarios_give_the_documented_keys(name, keys, tmp_path, capsys):
+    from runlab.cli import main
+
+    rc = main(["bid", "run", "--scenario", name, "--fast", "--json", "--out", str(tmp_path)])
+    s = json.loads(capsys.readouterr().out)
+    assert rc == (1 if s["fell"] else 0)
+    for k in ("fell", "failure_reason", *keys):
+        assert k in s, k
+    assert list(tmp_path.glob("bid_*.png"))
