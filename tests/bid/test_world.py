@@ -160,6 +160,27 @@ def test_observer_removes_the_steady_offset_of_the_pushes():
         assert axis["with"]["transient_max_error_m"] <= axis["without"]["transient_max_error_m"]
 
 
+def test_stance_feedback_is_off_by_default_and_tracks_the_spline_when_on():
+    push = WindowForce((0.0, 0.0, -50.0), 0.5, 3.0)
+    kw = dict(joystick=constant(1.0), vel0=(1.0, 0.0, 0.0), external_force=push)
+    plain = simulate_world(P, 3.0, **kw)
+    zero = simulate_world(P, 3.0, options=WorldOptions(stance_gains=(0.0, 0.0)), **kw)
+    fb = simulate_world(P, 3.0, options=WorldOptions(stance_gains=(400.0, 40.0)), **kw)
+    np.testing.assert_array_equal(zero.pos, plain.pos)
+
+    def tracking(r):  # largest distance of the CoM from its stance spline at the ticks
+        worst = 0.0
+        for k in range(r.stances["t_td"].size):
+            sel = (r.t > r.stances["t_td"][k]) & (r.t < r.stances["t_to"][k])
+            ts = r.t[sel] - r.stances["t_td"][k]
+            pl = r.stances["plan"][k]
+            plan = np.stack([_poly(pl[5:11], ts), _poly(pl[11:17], ts), _poly(pl[0:5], ts)], 1)
+            worst = max(worst, float(np.abs(plan - r.pos[sel]).max(initial=0.0)))
+        return worst
+
+    assert tracking(fb) < 0.5 * tracking(plain)
+
+
 def _check_limits(r, lim: LegLimits):
     f = np.linalg.norm(r.force_leg, axis=1)
     assert f.max() <= lim.max_force * (1 + 1e-12)

@@ -27,6 +27,8 @@ measured against plain BID in the same loop.
   first-order filter of time constant ``observer_tau``; the planner treats it as a known
   force (effective gravity ``g - f_hat_z / m``, horizontal ``f_hat / m``) and the stance
   command subtracts it.
+- **Stance feedback** (``stance_gains``): a PD correction of the stance force on the
+  spline's tracking error, sampled at the control ticks (the paper re-plans in flight only).
 - **Leg limits** (``limits``): a longest leg, a largest leg force and a fastest swing foot.
   The plant never exceeds them: the leg force is scaled down to the cap and vanishes beyond
   the longest leg; a foot target out of reach is moved to the nearest reachable point (and
@@ -56,7 +58,7 @@ from runlab.bid.terrain import Flat, SteppingStones
 from runlab.bid.world_controller import WorldController, swing_point
 from runlab.errors import InvalidParameter
 from runlab.hybrid.failure import Failure
-from runlab.parameters import param, real, validate
+from runlab.parameters import param, real, tuple_param, validate
 
 #: Failure reasons of the world loop beyond the planner's (``STATUS_REASONS``).
 REASONS = {**STATUS_REASONS, 4: "com_below_floor", 5: "non_finite_state", 6: "missed_stone",
@@ -106,6 +108,9 @@ class WorldOptions:
         Time constant of the disturbance observer [s]; 0: no observer.
     limits : LegLimits or None
         The leg's limits; None: none (the paper).
+    stance_gains : tuple of float
+        ``(kp, kd)`` [1/s^2, 1/s] of the stance feedback on the spline's tracking error,
+        sampled at each control tick (``(0, 0)``: none, the paper).
     """
 
     terrain: Any = None
@@ -113,6 +118,8 @@ class WorldOptions:
     stones: SteppingStones | None = None
     observer_tau: float = param(0.0, unit="s", lo=0.0, hi=100.0)
     limits: LegLimits | None = None
+    stance_gains: tuple[float, ...] = tuple_param((0.0, 0.0), unit="1/s^2, 1/s", length=2,
+                                                  lo=0.0, hi=1e6)  # fmt: skip
 
     def __post_init__(self) -> None:
         validate(self)
@@ -173,7 +180,9 @@ def _stance_step(s, h, ctrl, fe, p, limits, counts) -> np.ndarray:
     """One RK4 step of the stance over ``h``; returns the RK-weighted applied leg force."""
     ts = ctrl.ts
     foot = ctrl.foot
-    cmds = [ctrl.leg_force(ts), ctrl.leg_force(ts + 0.5 * h), ctrl.leg_force(ts + h)]
+    fb = ctrl.held_feedback  # sampled at the control tick, held over it
+    cmds = [ctrl.leg_force(ts) + fb, ctrl.leg_force(ts + 0.5 * h) + fb,
+            ctrl.leg_force(ts + h) + fb]  # fmt: skip
     grav = np.array([0.0, 0.0, -p.g])
 
     def deriv(x, f_cmd):
@@ -288,7 +297,8 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
             failure = _fail(status, t, s)
             break
         counts["swing_capped"] += ctrl.swing(t, dt, o.limits)
-        fc = ctrl.leg_force(ctrl.ts) if ctrl.stance else np.zeros(3)
+        ctrl.held_feedback = ctrl.feedback(ctrl.ts, s) if ctrl.stance else np.zeros(3)
+        fc = ctrl.leg_force(ctrl.ts) + ctrl.held_feedback if ctrl.stance else np.zeros(3)
         fa = _applied(fc, s, ctrl.foot, p, o.limits, dict.fromkeys(counts, 0)) \
             if ctrl.stance else np.zeros(3)  # fmt: skip
         _record(rec, t, s, ctrl, fc, fa, p)

@@ -56,6 +56,7 @@ class WorldController:
         self.tick = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         self.projected = 0  # mean CMPs moved onto their stone (or floor, on a known map)
         self.next_floor = None  # known map: the floor of the coming landing
+        self.held_feedback = np.zeros(3)  # stance feedback of the last tick [N]
 
     # ---------------------------------------------------------------- planning
     def floors(self) -> tuple[float, float, float]:
@@ -257,6 +258,18 @@ class WorldController:
         p, pl = self.p, self.plan
         acc = np.array([poly(pl[5:11], ts, 2), poly(pl[11:17], ts, 2), poly(pl[0:5], ts, 2)])
         return p.m * (acc + np.array([0.0, 0.0, p.g])) - self.f_hat
+
+    def feedback(self, ts, s) -> np.ndarray:
+        """Stance feedback [N] on the spline's tracking error at stance time ``ts`` from the
+        measured state ``s`` (6,): ``m (kp e + kd edot)`` with ``(kp, kd)`` =
+        ``WorldOptions.stance_gains`` (zero by default: the paper re-plans only in flight)."""
+        kp, kd = self.o.stance_gains
+        if kp == 0.0 and kd == 0.0:
+            return np.zeros(3)
+        pl = self.plan
+        pos = np.array([poly(pl[5:11], ts, 0), poly(pl[11:17], ts, 0), poly(pl[0:5], ts, 0)])
+        vel = np.array([poly(pl[5:11], ts, 1), poly(pl[11:17], ts, 1), poly(pl[0:5], ts, 1)])
+        return self.p.m * (kp * (pos - s[:3]) + kd * (vel - s[3:]))
 
     def advance(self, t, h) -> bool:
         """Advance the stance timer; take off at ``T_s``."""

@@ -4,8 +4,9 @@ Without an estimate of the push, BID's limit cycle under a constant force settle
 offset (about 0.1 m in x, 0.09 m in y). The observer (:mod:`runlab.bid.world`) estimates the
 force from the CoM's velocity change against the applied leg force and gravity through a
 first-order filter, and the planner treats the estimate as a known force. Each axis is run
-with and without it; the steady offset is the largest ``|mean|`` touchdown error to the
-planner's CoM target over the second half of the push window, in x or y.
+with and without it, and with the optional stance feedback instead (a PD on the spline's
+tracking error, ``stance_gains``). The steady offset is the largest ``|mean|`` touchdown
+error to the planner's CoM target over the second half of the push window, in x or y.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from runlab.bid.steering import constant
 from runlab.bid.world import WorldOptions, simulate_world
 from runlab.experiments.englsberger.common import BIDConfig, ScenarioResult, base_summary
 from runlab.experiments.englsberger.world_common import touchdown_errors
-from runlab.parameters import param
+from runlab.parameters import param, tuple_param
 
 AXES = ("x", "y", "z")
 
@@ -32,6 +33,9 @@ class Config(BIDConfig):
     window: float = param(4.0, unit="s", lo=0.5, hi=100.0, source="Fig. 9")
     speed: float = param(1.0, unit="m/s", lo=0.0, hi=10.0)
     tau: float = param(0.1, unit="s", lo=1e-3, hi=10.0, doc="observer time constant")
+    stance_gains: tuple[float, ...] = tuple_param(
+        (400.0, 40.0), unit="1/s^2, 1/s", length=2, lo=0.0, hi=1e6,
+        doc="the optional stance feedback (kp, kd), run as a third variant")  # fmt: skip
 
 
 FULL = Config()
@@ -55,21 +59,25 @@ def run(config: Config = FULL) -> ScenarioResult:
         f = [0.0, 0.0, 0.0]
         f[i] = c.force
         push = WindowForce(tuple(f), c.window, 2 * c.window)
-        for tau in (0.0, c.tau):
-            runs[(axis, tau > 0)] = simulate_world(
-                c.params, 3 * c.window, c.dt, constant(c.speed), push,
-                vel0=(c.speed, 0.0, 0.0), options=WorldOptions(observer_tau=tau))  # fmt: skip
-        on, off = runs[(axis, True)], runs[(axis, False)]
+        for key, opts in ((False, WorldOptions()), (True, WorldOptions(observer_tau=c.tau)),
+                          ("feedback", WorldOptions(stance_gains=c.stance_gains))):  # fmt: skip
+            runs[(axis, key)] = simulate_world(c.params, 3 * c.window, c.dt, constant(c.speed),
+                                               push, vel0=(c.speed, 0.0, 0.0), options=opts)
+        on, off, fb = runs[(axis, True)], runs[(axis, False)], runs[(axis, "feedback")]
         k = min(np.searchsorted(on.t, 2 * c.window) - 1, on.t.size - 1)
         per_axis[axis] = {"with": _offsets(c, on), "without": _offsets(c, off),
+                          "stance_feedback": _offsets(c, fb),
                           "estimate_N": [float(v) for v in on.force_estimate[k]],
-                          "applied_N": f, "fell": on.fell or off.fell}  # fmt: skip
+                          "applied_N": f, "fell": on.fell or off.fell,
+                          "stance_feedback_fell": fb.fell}  # fmt: skip
     main = runs[("x", True)]
     s = base_summary(main, "push-observer")
     s["fell"] = any(a["fell"] for a in per_axis.values())
     s["steady_offset_m"] = max(a["with"]["steady_offset_m"] for a in per_axis.values())
     s["steady_offset_no_observer_m"] = max(a["without"]["steady_offset_m"]
                                            for a in per_axis.values())  # fmt: skip
+    s["steady_offset_stance_feedback_m"] = max(a["stance_feedback"]["steady_offset_m"]
+                                               for a in per_axis.values())  # fmt: skip
     s["axes"] = per_axis
     return ScenarioResult(c, runs, s)
 
