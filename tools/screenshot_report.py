@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 
-def main(index: str, out: str, height: int = 1150) -> None:
+def main(index: str, out: str, height: int = 1420) -> None:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as pw:
