@@ -44,6 +44,7 @@ bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_bid.py
 	$(PY) benchmarks/bench_templates.py
 	$(PY) benchmarks/bench_coldstart.py
+	$(PY) benchmarks/bench_world.py
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis
