@@ -236,6 +236,8 @@ def test_terrain_models():
         Steps((1.0,), (0.0,))
     with pytest.raises(InvalidParameter, match="known"):
         WorldOptions(stones=crs, known=False)
+    with pytest.raises(InvalidParameter, match="pos0"):
+        simulate_world(P, 0.1, pos0=(0.0, 0.0, -0.5))
 
 
 @pytest.mark.parametrize("name, keys", [

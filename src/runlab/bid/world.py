@@ -266,6 +266,9 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     s = np.concatenate([pos, np.asarray(vel0, dtype=float)])
     if s.shape != (6,) or not np.all(np.isfinite(s)):
         raise InvalidParameter("pos0/vel0", s.tolist(), "finite 3-vectors")
+    if not s[2] > ground.height_at(s[0], s[1]):
+        raise InvalidParameter("pos0[2]", s[2], f"> the ground there, "
+                               f"{ground.height_at(s[0], s[1]):g} [m]")  # fmt: skip
     n = round(duration / dt)
     t_grid = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t_grid)
