@@ -258,3 +258,29 @@ def test_cli_scenarios_give_the_documented_keys(name, keys, tmp_path, capsys):
     for k in ("fell", "failure_reason", *keys):
         assert k in s, k
     assert list(tmp_path.glob("bid_*.png"))
+
+
+@pytest.mark.slow
+def test_full_scenarios_meet_their_claims():
+    """The full settings of the five scenarios (the README's table)."""
+    from runlab.experiments.englsberger import (
+        limits,
+        platform_jump,
+        push_observer,
+        stepping_stones,
+        terrain_unknown,
+    )
+
+    s = stepping_stones.run().summary
+    assert not s["fell"] and s["touchdowns_on_stones"] == s["touchdowns"] >= 14
+    s = terrain_unknown.run().summary
+    assert not s["fell"] and len(s["recovery_strides"]) == 4
+    assert all(r is not None and r <= 8 for r in s["recovery_strides"])
+    s = platform_jump.run().summary
+    assert s["landed"] and s["jumped_off"] and s["apex_error_m"] < 1e-3
+    s = push_observer.run().summary
+    assert s["steady_offset_m"] < 0.01 < s["steady_offset_no_observer_m"]
+    s = limits.run().summary
+    assert s["max_leg_force_N"] <= s["limit_leg_force_N"]
+    assert s["max_leg_length_m"] <= s["limit_leg_length_m"]
+    assert "run 1 m/s" in s["survived_with_limits"]
