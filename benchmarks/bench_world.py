@@ -9,11 +9,10 @@ second. Prints medians of 3 runs; not a pass/fail test.
 from __future__ import annotations
 
 import os
-import statistics
-import time
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
+from bench_slip import median_time
 from runlab.bid import BIDParams, WorldOptions, simulate, simulate_world
 from runlab.bid.steering import constant
 from runlab.bid.terrain import course
@@ -21,12 +20,7 @@ from runlab.bid.terrain import course
 
 def _median_s(fn, reps: int = 3) -> float:
     fn()  # compile / warm
-    out = []
-    for _ in range(reps):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return statistics.median(out)
+    return median_time(fn, reps)
 
 
 def main() -> None:

@@ -51,8 +51,13 @@ from runlab.bid.planner import (
     STATUS_MESSAGES,
     STATUS_REASONS,
 )
-from runlab.bid.plant import sample_force, touchdown_within
-from runlab.bid.simulate import BIDRun
+from runlab.bid.plant import (
+    applied_leg_force,
+    flight_advance,
+    sample_force,
+    touchdown_within,
+)
+from runlab.bid.simulate import BIDRun, _record_apex
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.bid.terrain import Flat, SteppingStones
 from runlab.bid.world_controller import WorldController, swing_point
@@ -156,17 +161,11 @@ class WorldRun(BIDRun):
 
 
 def _applied(f, s, foot, p: BIDParams, limits: LegLimits | None, counts: dict) -> np.ndarray:
-    """The leg force the plant applies [N]: Eq. (29) (push only), then the leg's limits."""
-    u = foot - s[:3]
-    norm = float(np.linalg.norm(u))
-    if p.projection:
-        if norm == 0.0:
-            return np.zeros(3)
-        u = u / norm
-        along = float(u @ f)
-        f = (min(along, 0.0)) * u
+    """The leg force the plant applies [N]: the plant's own (Eq. 29, push only,
+    :func:`runlab.bid.plant.applied_leg_force`), then the leg's limits."""
+    f = np.array(applied_leg_force(f[0], f[1], f[2], s[0], s[1], s[2], foot, p.projection))
     if limits is not None:
-        if norm > limits.max_length:
+        if float(np.linalg.norm(foot - s[:3])) > limits.max_length:
             counts["leg_overstretched"] += 1
             return np.zeros(3)
         mag = float(np.linalg.norm(f))
@@ -199,12 +198,6 @@ def _stance_step(s, h, ctrl, fe, p, limits, counts) -> np.ndarray:
     s[:3] += h * (v1 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0
     s[3:] += h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
     return (f1 + 2.0 * f2 + 2.0 * f3 + f4) / 6.0
-
-
-def _flight(s, h, fe, p):
-    a = fe / p.m + np.array([0.0, 0.0, -p.g])
-    s[:3] += h * (s[3:] + 0.5 * a * h)
-    s[3:] += a * h
 
 
 def _contact_time(s, t, h, ctrl, fe, p, ground) -> float:
@@ -284,7 +277,8 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     rec = {k: [] for k in ("t", "pos", "vel", "phase", "leg", "feet", "targets", "fcmd",
                            "fapp", "cmp", "fhat")}  # fmt: skip
     stances = []
-    apexes = []
+    apexes = np.zeros((int(duration / p.T_s) + 4, 4))  # one apex per flight at most
+    n_ap = 0
     failure = None
     extending = None  # the landing foot's offset from the CoM once past the expected touchdown
     v_prev, f_avg = s[3:].copy(), np.zeros(3)
@@ -328,8 +322,8 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
                         if tc >= 0.0 and (tau < 0.0 or tc < tau - 1e-6):
                             tau, kind, contact = tc, "early", True
                 h = rem if tau < 0.0 else tau
-                _apex(apexes, tt, s, fe, p, h)
-                _flight(s, h, fe, p)
+                n_ap = _record_apex(apexes, n_ap, tt, s, fe, p.m, p.g, h)
+                flight_advance(s, h, fe, p.m, p.g)
                 tt += h
                 rem -= h
                 if tau < 0.0:
@@ -390,8 +384,8 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
             break
     wall = time.perf_counter() - t0
     counts["projected"] = ctrl.projected
-    return _result(p, o, ground, dt, rec, stances, apexes, failure, wall, nom, phi, cmd, fext,
-                   counts)  # fmt: skip
+    return _result(p, o, ground, dt, rec, stances, apexes[:n_ap], failure, wall, nom, phi, cmd,
+                   fext, counts)  # fmt: skip
 
 
 def _reachable(s, floor, foot_xy, limits, counts):
@@ -409,16 +403,6 @@ def _reachable(s, floor, foot_xy, limits, counts):
         counts["foot_moved"] += 1
         return s[:2] + d * (math.sqrt(reach) * (1.0 - 1e-9) / dist)
     return xy.copy()
-
-
-def _apex(apexes, t, s, fe, p, h):
-    az = fe[2] / p.m - p.g
-    if s[5] > 0.0 and s[5] + az * h <= 0.0:
-        ta = -s[5] / az
-        a = fe / p.m
-        apexes.append((t + ta, s[0] + s[3] * ta + 0.5 * a[0] * ta * ta,
-                       s[1] + s[4] * ta + 0.5 * a[1] * ta * ta,
-                       s[2] + s[5] * ta + 0.5 * az * ta * ta))  # fmt: skip
 
 
 def _fail(status: int, t: float, s: np.ndarray) -> Failure:
@@ -461,7 +445,7 @@ def _result(p, o, ground, dt, rec, stances, apexes, failure, wall, nom, phi, cmd
           "to_state": col("to_state", 6), "target2": col("target2", 2),
           "max_leg_length": col("max_leg_length", 1)[:, 0], "floor": col("floor", 1)[:, 0],
           "kind": [x["kind"] for x in full]}  # fmt: skip
-    ap = np.array(apexes, dtype=float).reshape(-1, 4)
+    ap = apexes
     return WorldRun(
         params=p, dt=dt, t=arr["t"], pos=arr["pos"].reshape(kk, 3),
         vel=arr["vel"].reshape(kk, 3), phase=arr["phase"].astype(np.int8),

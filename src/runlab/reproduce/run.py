@@ -90,17 +90,13 @@ def _points(studies: list[ReportStudy], fast: bool,
 
 def _drop_stale(store: Path, keys: list[str], report_dir: Path) -> None:
     """Remove stored points whose figures are gone, so that a resume redraws them."""
-    import json
+    from runlab.sweep import _read
 
     for key in keys:
-        path = store / f"{key}.json"
-        try:
-            rec = json.loads(path.read_text())
-        except (OSError, ValueError):
-            continue
-        figs = (rec.get("summary") or {}).get("figures", [])
+        rec = _read(store, key)
+        figs = (rec.get("summary") or {}).get("figures", []) if rec else []
         if any(not (report_dir / f).is_file() for f in figs):
-            path.unlink(missing_ok=True)
+            (store / f"{key}.json").unlink(missing_ok=True)
 
 
 def reproduce(out: str | Path, *, fast: bool = False, only: Sequence[str] | None = None,

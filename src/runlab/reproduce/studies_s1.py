@@ -68,14 +68,9 @@ def _fig4_draw(s: dict[str, dict], fast: bool):
     return fig4_sweep.plot(_fig4_result(s, fast))
 
 
-def _corr(a, b) -> float | None:
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    if a.size < 3 or np.std(a) == 0 or np.std(b) == 0:
-        return None
-    return float(np.corrcoef(a, b)[0, 1])
-
-
 def _fig4_judge(s: dict[str, dict], fast: bool) -> Verdict:
+    from runlab.experiments.secer_cinar.fig5_compare import _corr  # Pearson, None if flat
+
     cells = _fig4_result(s, fast).summary["cells"]
     by = {(c["controller"], c["link_mass_kg"], c["speed_m_per_s"]): c for c in cells}
     fell = [c for c in cells if c["fell"]]
