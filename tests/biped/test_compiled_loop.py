@@ -1,9 +1,11 @@
-"""The compiled closed loop (runlab.biped.compiled_loop) against the Python loop.
+"""The biped's one loop (runlab.biped.compiled_loop): compiled against its Python twin.
 
-Both loops run the same controller decisions; the compiled one evaluates the installed
-references, the task-space law, the integration, the events and the checks in one compiled
-function. The issue asks for torques and states equal to 1e-10; they are in fact identical
-(same compiled primitives, same floating-point operations), which is asserted as well.
+``engine="python"`` runs the loop's and the law's functions uncompiled, from their own
+code; the compiled engine runs them compiled. The runs must agree to 1e-10; they are in
+fact identical (same floating-point operations), which is asserted as well. The cases:
+the momentum controller and TSLIP-VPPC, substeps, held torques, a failure, and every
+disturbance that once sent a run to a slower Python loop: sensor noise and delay, a model
+error, a push, and a controller runlab's loop calls in Python at each tick.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import pytest
 
 from runlab import biped
 from runlab.biped import BipedParams, PlanarBiped, SimOptions
+from runlab.biped.run import default_controller
 from runlab.biped.tslip_vppc import tslip_vppc_controller
 from runlab.slip.params import ApexState
 from runlab.slip.schedule import transient_fig5
@@ -20,12 +23,17 @@ from runlab.slip.schedule import transient_fig5
 ROBOT = PlanarBiped(BipedParams())
 
 
-def _both(targets, start, make=None, **opt):
+NOISE = dict(encoder_noise=1e-3, encoder_rate_noise=0.05, imu_noise=2e-3, imu_rate_noise=0.05,
+             sensor_seed=7)  # fmt: skip
+
+
+def _both(targets, start, make=None, robot=ROBOT, **opt):
     out = []
     for engine in ("python", "compiled"):
         ctrl = None if make is None else make(targets)
-        out.append(biped.run(ROBOT, targets, controller=ctrl, start=start,
+        out.append(biped.run(robot, targets, controller=ctrl, start=start,
                              options=SimOptions(engine=engine, **opt)))  # fmt: skip
+    assert [r.sim.engine for r in out] == ["python", "compiled"], out[1].sim.engine_reason
     return out
 
 
@@ -81,14 +89,80 @@ def test_a_failure_is_the_same_failure():
     _assert_same(a, b)
 
 
-def test_other_controllers_and_the_pinocchio_backend_use_the_python_loop(monkeypatch):
-    from runlab.biped import compiled_loop
+@pytest.mark.parametrize("opt", [NOISE, dict(sensor_delay=2), dict(sensor_delay=1, **NOISE),
+                                 dict(update_on_event=True, **NOISE)], ids=["noise", "delay",
+                                 "noise+delay", "noise+ideal"])  # fmt: skip
+def test_sensor_noise_and_delay(opt):
+    a, b = _both([ApexState(0.8, 2.0)] * 6, None, **opt)
+    _assert_same(a, b)
+    nominal = biped.run(ROBOT, [ApexState(0.8, 2.0)] * 6)
+    assert not np.array_equal(a.sim.tau[:20], nominal.sim.tau[:20])  # the sensing acts
 
-    def boom(*args, **kwargs):
-        raise AssertionError("the compiled loop must not run here")
 
-    monkeypatch.setattr(compiled_loop, "simulate_compiled", boom)
-    r = biped.run(ROBOT, [ApexState(0.8, 1.0)] * 2, options=SimOptions(dynamics="pinocchio"))
-    assert not r.fell
-    with pytest.raises(AssertionError, match="must not run"):
-        biped.run(ROBOT, [ApexState(0.8, 1.0)] * 2)
+def test_a_model_error():
+    """The controller plans on a 10 % heavier trunk than the plant's."""
+    heavy = PlanarBiped(BipedParams(trunk_mass=66.0))
+    a, b = _both([ApexState(0.8, 2.0)] * 6, None, robot=heavy,
+                 make=lambda tg: default_controller(ROBOT, tg))  # fmt: skip
+    assert not a.fell
+    _assert_same(a, b)
+
+
+@pytest.mark.parametrize("when", [0.7, 1.2])
+def test_a_push(when):
+    a, b = _both([ApexState(0.8, 2.0)] * 6, None, push_time=when, push_impulse=12.0)
+    assert a.sim.records["push"] and a.sim.records["push"] == b.sim.records["push"]
+    _assert_same(a, b)
+
+
+def test_tslip_vppc_with_noise():
+    a, b = _both([ApexState(0.8, 3.0)] * 5, None, lambda tg: tslip_vppc_controller(ROBOT, tg),
+                 **NOISE)  # fmt: skip
+    _assert_same(a, b)
+
+
+class _Wrapped:
+    """A controller of the user's, which runlab's loop calls in Python."""
+
+    def __init__(self, inner) -> None:
+        self.inner = inner
+
+    def start(self, t, q, v, record=None) -> None:
+        self.inner.start(t, q, v, record)
+
+    def control(self, t, q, v, mode):
+        return self.inner.control(t, q, v, mode)
+
+    def notify(self, event, t, q, v, leg) -> None:
+        self.inner.notify(event, t, q, v, leg)
+
+    def reference(self, t, mode):
+        return self.inner.reference(t, mode)
+
+
+def test_a_controller_called_in_python_is_the_same_run():
+    """runlab's controller called through its own ``control`` (the law, compiled, from
+    Python) gives the run of the loop that runs the law itself."""
+    targets = [ApexState(0.8, 2.0)] * 6
+    own = biped.run(ROBOT, targets, options=SimOptions(**NOISE))
+    user = biped.run(ROBOT, targets, controller=_Wrapped(default_controller(ROBOT, targets)),
+                     options=SimOptions(**NOISE))  # fmt: skip
+    assert (own.sim.engine, user.sim.engine) == ("compiled", "mixed")
+    assert "_Wrapped" in user.sim.engine_reason
+    _assert_same(own, user)
+
+
+def test_the_result_says_which_engine_ran_and_why():
+    tg = [ApexState(0.8, 1.0)] * 2
+    cases = [
+        (SimOptions(), None, "compiled", "compiled"),
+        (SimOptions(engine="python"), None, "python", "reference"),
+        (SimOptions(dynamics="pinocchio"), None, "python", "pinocchio"),
+        (SimOptions(), default_controller(ROBOT, tg, dynamics="pinocchio"), "mixed",
+         "'pinocchio'"),
+        (SimOptions(plant="mujoco"), None, "mujoco", "MuJoCo"),
+    ]  # fmt: skip
+    for opt, ctrl, engine, why in cases:
+        r = biped.run(ROBOT, tg, controller=ctrl, options=opt)
+        assert not r.fell
+        assert r.sim.engine == engine and why in r.sim.engine_reason, r.sim.engine_reason

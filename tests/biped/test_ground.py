@@ -98,13 +98,14 @@ def test_a_push_changes_the_momentum_by_its_impulse_and_keeps_the_stance_foot():
     assert not np.allclose(vp, v)
 
 
-def test_a_push_in_closed_loop_is_recorded_and_runs_in_python():
+def test_a_push_in_closed_loop_is_recorded_and_runs_compiled():
     t_push = biped.run(ROBOT, TARGETS[:3]).apexes()[2]["t"] + 0.05
     runs = [biped.run(ROBOT, TARGETS[:5], options=SimOptions(push_time=t_push,
                                                             push_impulse=5.0, engine=e))
             for e in ("python", "compiled")]  # fmt: skip
     a, b = runs[0].sim, runs[1].sim
-    assert np.array_equal(a.q, b.q)  # "compiled" falls back to the Python loop
+    assert (a.engine, b.engine) == ("python", "compiled")
+    assert np.array_equal(a.q, b.q)
     (t_rec, impulse), = a.records["push"]
     assert impulse == 5.0 and t_push <= t_rec < t_push + 1e-3
     flat = biped.run(ROBOT, TARGETS[:5]).sim
@@ -118,7 +119,7 @@ class _Watch(biped.SlipEmbeddingController):
     def notify(self, event, t, q, v, leg):
         super().notify(event, t, q, v, leg)
         if event == "touchdown":
-            self.seen.append((t, q.copy(), v.copy(), self._slip_com(t)))
+            self.seen.append((t, q.copy(), v.copy(), self.planned_com_state(t)))
 
 
 def _watched():

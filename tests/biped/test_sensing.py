@@ -7,7 +7,7 @@ import pytest
 
 from runlab.biped import BipedParams, PlanarBiped, SimOptions
 from runlab.biped.run import default_controller, initial_state
-from runlab.biped.simulate import _compiled_engine, simulate
+from runlab.biped.simulate import simulate
 from runlab.slip.params import ApexState
 
 ROBOT = PlanarBiped(BipedParams())
@@ -65,8 +65,10 @@ def test_noise_has_the_given_standard_deviations_and_the_seed_fixes_it():
     assert not np.array_equal(spy.seen[5][1], other.seen[5][1])
 
 
-def test_inexact_sensing_runs_the_python_loop():
-    ctrl = default_controller(ROBOT, [ApexState(0.8, 2.0)])
-    assert _compiled_engine(ctrl, SimOptions(), ROBOT)
-    assert not _compiled_engine(ctrl, SimOptions(sensor_delay=1), ROBOT)
-    assert not _compiled_engine(ctrl, SimOptions(imu_noise=1e-4), ROBOT)
+def test_inexact_sensing_runs_the_compiled_loop():
+    """Delay and noise are the compiled loop's own (the controller's law runs in it)."""
+    targets = [ApexState(0.8, 2.0)] * 2
+    for opt in (SimOptions(), SimOptions(sensor_delay=1), SimOptions(imu_noise=1e-4)):
+        sim = simulate(ROBOT, default_controller(ROBOT, targets),
+                       *initial_state(ROBOT, targets[0]), 0.5, options=opt)  # fmt: skip
+        assert sim.engine == "compiled", sim.engine_reason

@@ -10,7 +10,6 @@ import pytest
 from runlab import biped
 from runlab.biped import BipedParams, PlanarBiped, SimOptions
 from runlab.biped.run import default_controller
-from runlab.biped.simulate import _compiled_engine
 from runlab.cli import main
 from runlab.errors import InvalidParameter
 from runlab.experiments.secer_cinar import robustness as rb
@@ -33,16 +32,18 @@ def test_model_error_scales_each_parameter_by_plus_or_minus_the_magnitude():
         rb.RobustnessConfig(magnitude=1.5)
 
 
-def test_a_controller_with_its_own_model_runs_in_the_python_loop():
-    """The compiled loop evaluates one set of model terms for plant and controller; with a
-    model error that would hand the controller the plant's true model."""
+def test_a_controller_with_its_own_model_runs_in_the_compiled_loop():
+    """The compiled loop evaluates the controller's law on the controller's own model (a
+    model error) and the plant on the plant's: the same run as the Python reference."""
     plant = PlanarBiped(NOMINAL)
-    targets = [ApexState(0.8, 2.0)]
-    opt = SimOptions()
-    assert _compiled_engine(default_controller(plant, targets), opt, plant)
+    targets = [ApexState(0.8, 2.0)] * 3
     wrong = PlanarBiped(rb.model_error(NOMINAL, 0.1, 0))
-    assert not _compiled_engine(default_controller(wrong, targets), opt, plant)
-
+    runs = [biped.run(plant, targets, controller=default_controller(wrong, targets),
+                      options=SimOptions(engine=e)) for e in ("compiled", "python")]
+    assert [r.sim.engine for r in runs] == ["compiled", "python"]
+    assert np.array_equal(runs[0].sim.q, runs[1].sim.q)
+    right = biped.run(plant, targets)
+    assert not np.array_equal(runs[0].sim.q[:50], right.sim.q[:50])  # the error matters
 
 def test_zero_model_error_is_the_nominal_run():
     cfg = rb.RobustnessConfig(magnitude=0.0, seeds=1, steps=3)

@@ -1,70 +1,63 @@
-"""The biped's closed loop compiled end to end: controller tick, integration and events.
+"""The biped's closed loop on runlab's plant: one driver, compiled, with its Python twin.
 
-:func:`runlab.biped.simulate.simulate` runs the loop in Python: each tick calls
-:meth:`SlipEmbeddingController.control` and the compiled dynamics. Here one compiled
-function (:func:`_segment`) runs the ticks between two *decisions*: it evaluates the
-controller's installed references (exported by :meth:`SlipEmbeddingController.program`),
-the task Jacobian, :func:`~runlab.biped.osc.osc_affine` and its solve, the contact shaping,
-the RK4 steps, the event search and the end-of-tick checks, with the same compiled
-primitives and the same floating-point operations as the Python path. It returns to Python
-only where the Python controller decides: at a contact event or an apex (``notify``,
-re-planning) and at the first flight tick after the planned apex (the apex update of the
-foot placement); stride planning stays in Python, once per stride.
+One function, :func:`_segment`, runs the ticks between two things only Python can do: it
+owns the tick (zero-order hold), the sensing (noise and delay, :mod:`runlab.biped.sensing`),
+the control call, the RK4 steps, the event search, the records and the end-of-tick checks.
+It returns to Python at a contact event or an apex (the controller's ``notify``), at a
+push, at a decision of the controller's (the apex update of the foot placement), and, for
+a controller whose law it cannot run, at every control call. :func:`simulate_plant` is the
+Python side: the controller's decisions, failures, ``stop`` and ``progress``.
 
-The Python loop stays the readable reference; ``tests/biped/test_compiled_loop.py`` checks
-that the two give the same torques and states.
+What runs where (the result's ``engine``, with the reason in ``engine_reason``):
+
+- ``"compiled"``: the loop is compiled and runs the controller's law itself
+  (:func:`runlab.biped.task_law.torque`, from the controller's exported program) on the
+  controller's own model at the state it sees: runlab's task-space controller (momentum
+  foot placement or TSLIP-VPPC), under any sensing, push, model error or torque limit.
+- ``"mixed"``: the loop is compiled and calls the controller's ``control`` in Python at each
+  control tick: any other controller, or one whose model terms come from another backend.
+- ``"python"``: the same functions uncompiled (``engine="python"``), the readable reference
+  path; with ``dynamics="pinocchio"`` the plant's model terms come from Pinocchio.
+
+The twin (:func:`python_twins`) is built from the compiled functions' own code, as
+:mod:`runlab.biped.dynamics` does for the model, so both paths run the same code;
+``tests/biped/test_compiled_loop.py`` holds them bitwise equal.
 """
 
 from __future__ import annotations
 
 import math
+import time
+import types
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from runlab._jit import jit
-from runlab.biped import kernel
-from runlab.biped.coordinates import LEG_JOINTS, NQ, TH, Y
-from runlab.biped.dynamics import FLIGHT, ground_height, impact, locate, rk4_from, solve
-from runlab.biped.kernel import all_terms
-from runlab.biped.landing import landing_guard
-from runlab.biped.osc import osc_affine
-from runlab.biped.priority import limited_solve
-from runlab.biped.program import (  # noqa: F401 (the layout, re-exported)
-    P_ACT,
-    P_APEX_PENDING,
-    P_CLEAR,
-    P_FOOT,
-    P_FOOT_X_T1,
-    P_FOOT_X_TARGET,
-    P_FRICTION,
-    P_G,
-    P_GROUND,
-    P_KD,
-    P_KIND,
-    P_KP,
-    P_LAND_SPEED,
-    P_LANDING_FORCE,
-    P_LANDING_WINDOW,
-    P_LO_C,
-    P_LO_T,
-    P_LO_V,
-    P_LOAD_END,
-    P_MIN_LOAD,
-    P_NSEG,
-    P_PLAN_T0,
-    P_PRIMARY,
-    P_SIZE,
-    P_TD_SHIFT,
-    Q_BLEND,
-    Q_FOOT_Y,
-    Q_LIFT,
-    Q_SWING,
+from runlab.biped import kernel, sensing, task_law
+from runlab.biped.coordinates import LEG_JOINTS, TH, Y
+from runlab.biped.dynamics import (
+    FLIGHT,
+    _pin_all_terms,
+    _pin_com,
+    _pin_com_velocity,
+    _pin_feet,
+    _python_twins,
+    ground_height,
+    impact,
+    locate,
+    push,
+    rk4_from,
+    solve,
 )  # fmt: skip
+from runlab.biped.kernel import all_terms
+from runlab.biped.program import P_APEX_PENDING, P_KIND, P_PLAN_T0
+from runlab.biped.result import BipedResult, checked_torque, finish, new_result, start_state
 from runlab.biped.saturation import saturate
+from runlab.biped.sensing import Sensing
 from runlab.errors import StepFailure
-from runlab.slip import _dense as slip_dense
-from runlab.tslip import _dense as tslip_dense
+from runlab.hybrid.failure import Failure
 from runlab.units import deg
 
 # Loop state S.
@@ -78,10 +71,30 @@ S_ANCHOR = 6  # 2
 S_HAS_ANCHOR = 8
 S_DRIFT = 9
 S_STOP = 10  # stop at the end of this tick
-S_SIZE = 11
+S_PUSH = 11  # a push is still to come
+S_GIVEN = 12  # Python put the control call's torque in tau (and its reference in ref)
+S_SIZE = 13
+
+# Layout of the run's settings ``cfg``.
+C_MAX_PITCH = 0
+C_MIN_HIP = 1
+C_LEG_MARGIN = 2
+C_FRICTION = 3
+C_WEIGHT = 4  # [N]
+C_ACT = 5  # 4: the plant's actuators, ActuatorParams.as_array()
+C_GROUND = 9  # 2: the ground step, SimOptions.ground
+C_LAW = 11  # 1: the loop runs the controller's law; 0: Python's control at each call
+C_SAME_TERMS = 12  # 1: the controller's model terms are the plant's (exact sensing, same model)
+C_EXACT = 13  # 1: the controller sees the true state
+C_DELAY = 14  # [ticks]
+C_PUSH_TIME = 15  # [s]
+C_SUBSTEPS = 16
+C_DT = 17  # [s]
+C_UPDATE_ON_EVENT = 18
+C_SIZE = 19
 
 # The stages of a tick, where _segment starts (Python resumes at AT_TICK, CONTROL_AT_TICK
-# after the controller's decision, AFTER_UNLOAD, AFTER_EVENT or SUBSTEPS).
+# after a decision or a torque of its own, AFTER_UNLOAD, AFTER_EVENT or SUBSTEPS).
 AT_TICK = 0  # a new tick
 CONTROL_AT_TICK = 1  # the tick's state is recorded, its control call is next
 UNLOAD_CHECK = 2  # the torque is known; in stance, the check that it keeps the foot loaded
@@ -89,12 +102,15 @@ AFTER_UNLOAD = 3  # Python handled the liftoff at the tick boundary; a flight co
 HOLD = 4  # the torque is held for the tick
 AFTER_EVENT = 5  # Python handled a contact event inside the tick; the torque is recomputed
 SUBSTEPS = 6  # the integration of the tick goes on
+#: Where Python resumes after control point 1, 2 or 3.
+RESUME = (CONTROL_AT_TICK, AFTER_UNLOAD, AFTER_EVENT)
 # What it returned for.
 DONE = 0
 STOPPED = 1
 FAILED = 2
-NEED_CONTROL = 3  # info[1]: which control point (1, 2, 3)
-EVENT = 4  # info[1]: 0 touchdown, 1 liftoff, 2 apex, 3 the liftoff at a tick boundary
+NEED_CONTROL = 3  # info[1]: which control point (1, 2, 3): the controller decides first
+EVENT = 4  # info[1]: 0 touchdown, 1 liftoff, 2 apex, 3 the liftoff at a tick boundary, 4 push
+NEED_TORQUE = 5  # info[1]: which control point: Python's control call gives the torque
 # Failures (info[1]) and their values (info[2:]).
 F_TORQUE = 0
 F_STATE = 1
@@ -107,197 +123,69 @@ F_FRICTION = 7
 
 
 @jit
-def _q(Qc, Qt, slot, j, t):
-    """Column ``j`` of quintic ``slot`` at ``t``: ``(p, v, a)``, the operations of
-    :func:`runlab.biped.trajectories._eval` (held at the end values after ``t1``)."""
-    c = Qc[slot]
-    c0, c1, c2, c3, c4, c5 = c[0, j], c[1, j], c[2, j], c[3, j], c[4, j], c[5, j]
-    t0, t1 = Qt[slot, 0], Qt[slot, 1]
-    held = t >= t1
-    s = t1 - t0 if held else max(t - t0, 0.0)
-    p = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-    if held:
-        return p, 0.0, 0.0
-    v = c1 + s * (2 * c2 + s * (3 * c3 + s * (4 * c4 + s * 5 * c5)))
-    a = 2 * c2 + s * (6 * c3 + s * (12 * c4 + s * 20 * c5))
-    return p, v, a
-
-
-@jit
-def _ballistic(P, t):
-    """As :func:`runlab.biped.planners.ballistic` (same operations), as six floats."""
-    g = P[P_G]
-    s = t - P[P_LO_T]
-    px = P[P_LO_C] + P[P_LO_V] * s + 0.0
-    py = P[P_LO_C + 1] + P[P_LO_V + 1] * s + -0.5 * g * s * s
-    return px, py, P[P_LO_V] + 0.0, P[P_LO_V + 1] + -g * s, 0.0, -g
-
-
-@jit
-def _swing_x(P, Qc, Qt, t):
-    nseg = int(P[P_NSEG])
-    for i in range(nseg - 1):
-        if t < Qt[Q_SWING + i, 1]:
-            return _q(Qc, Qt, Q_SWING + i, 0, t)
-    return _q(Qc, Qt, Q_SWING + nseg - 1, 0, t)
-
-
-@jit
-def _plan_com(P, kind, sa, ta, t_apex, t):
-    """The plan's COM ``(pos, vel, acc)`` at world time ``t`` (re-anchored at touchdown)."""
-    pt = t - P[P_PLAN_T0] - P[P_TD_SHIFT]
-    pt = min(max(pt, 0.0), t_apex)
-    if kind == 0:  # the floats of slip._dense.com_state_at
-        x, y, vx, vy, ax, ay = slip_dense._state(pt, sa[0], sa[1], sa[2], sa[3], sa[4], sa[5],
-                                                 sa[6])  # fmt: skip
-        return x, y + P[P_GROUND], vx, vy, ax, ay
-    out = np.empty(9)
-    tslip_dense.state_at(pt, ta[0], ta[1], ta[2], ta[3], ta[4], ta[5], ta[6], out)
-    return out[0], out[1] + P[P_GROUND], out[3], out[4], out[6], out[7]
-
-
-@jit
-def _refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
-    """The two task references ``(ref, ref_v, ref_a)`` (4,) with their blends, and the COM
-    position of their base path; elementwise the operations of the Python controller."""
-    ref = np.empty(4)
-    ref_v = np.empty(4)
-    ref_a = np.empty(4)
-    base = np.empty(2)
-    if P[P_KIND] == 0:  # flight: ballistic COM, primary foot, lifted secondary foot
-        cx, cy, cvx, cvy, cax, cay = _ballistic(P, t)
-        py, vy, ay = _q(Qc, Qt, Q_FOOT_Y, 0, t)
-        t1 = Qt[Q_FOOT_Y, 1]
-        if t > t1:  # late touchdown: the leg keeps its touchdown vector, extending slowly
-            c1y = _ballistic(P, t1)[1]
-            land = P[P_LAND_SPEED]
-            py = cy - (c1y - py) - land * (t - t1)
-            vy, ay = cvy - land, cay
-        if t >= P[P_FOOT_X_T1]:
-            fx, fvx, fax = P[P_FOOT_X_TARGET], 0.0, 0.0
-        else:
-            u, du, ddu = _swing_x(P, Qc, Qt, t)
-            fx, fvx, fax = cx + u, cvx + du, cax + ddu
-        wx, wy, wvx, wvy, wax, way = cx - fx, cy - py, cvx - fvx, cvy - vy, cax - fax, cay - ay
-        h, hv, ha = _q(Qc, Qt, Q_LIFT, 0, t)
-        r = (wx, wy, -wx, cy - h)
-        rv = (wvx, wvy, -wvx, cvy - hv)
-        ra = (wax, way, -wax, cay - ha)
-        base[0], base[1] = cx, cy
-    else:  # stance: the plan's COM over the stance foot, mirrored secondary
-        cx, cy, cvx, cvy, cax, cay = _plan_com(P, kind, sa, ta, t_apex, t)
-        footx, footy = P[P_FOOT], P[P_FOOT + 1]
-        r = (cx - footx, cy - footy, -(cx - footx), cy - P[P_CLEAR])
-        rv = (cvx, cvy, -cvx, cvy)
-        ra = (cax, cay, -cax, cay)
-        base[0], base[1] = cx, cy
-    for i in range(4):
-        bp, bv, ba = _q(Qc, Qt, Q_BLEND + i // 2, i % 2, t)
-        ref[i] = r[i] + bp
-        ref_v[i] = rv[i] + bv
-        ref_a[i] = ra[i] + ba
-    return ref, ref_v, ref_a, base
-
-
-@jit
-def control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms):
-    """The torques of :meth:`SlipEmbeddingController.control` from the exported program and
-    the model terms at the state (``kernel.all_terms``); also the references' base COM
-    path at ``t`` (ballistic in flight, the plan in stance)."""
-    M, h, com, _, Jcom, dJcom_v, feet, Jfeet, dJfeet_v = terms
-    prim = int(P[P_PRIMARY])
-    Jw = np.empty((4, NQ))
-    dJw_v = np.empty(4)
-    w = np.empty(4)
-    for i in range(2):
-        leg = prim if i == 0 else 1 - prim
-        for j in range(2):
-            for k in range(NQ):
-                Jw[2 * i + j, k] = Jcom[j, k] - Jfeet[leg, j, k]
-            dJw_v[2 * i + j] = dJcom_v[j] - dJfeet_v[leg, j]
-            w[2 * i + j] = com[j] - feet[leg, j]
-    wd = Jw @ v
-    A, b = osc_affine(M, h, Jw, dJw_v, Jfeet, dJfeet_v, mode)
-    ref, ref_v, ref_a, base = _refs(P, Qc, Qt, kind, sa, ta, t_apex, t)
-    kd, kp = P[P_KD], P[P_KP]
-    wdd = np.empty(4)
-    for i in range(4):
-        wdd[i] = ref_a[i] + kd * (ref_v[i] - wd[i]) + kp * (ref[i] - w[i])
-    if mode != FLIGHT:
-        g = P[P_G]
-        if t - P[P_PLAN_T0] - P[P_TD_SHIFT] < P[P_LOAD_END]:
-            wdd[1] = max(wdd[1], -g * (1.0 - P[P_MIN_LOAD]))
-        limit = P[P_FRICTION] * max(wdd[1] + g, 0.0)
-        wdd[0] = min(max(wdd[0], -limit), limit)
-    if P[P_ACT] == 0.0:
-        return np.linalg.solve(A, wdd - b), base
-    return limited_solve(A, wdd - b, v, P[P_ACT:P_ACT + 4])[0], base
-
-
-@jit
-def _reference(P, kind, sa, ta, t_apex, t, mode):
-    out = np.empty(2)
-    if mode != FLIGHT:
-        out[0], out[1] = _plan_com(P, kind, sa, ta, t_apex, t)[0:2]
-    else:
-        out[0], out[1] = _ballistic(P, t)[0:2]
-    return out
-
-
-@jit
-def _torque(P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, terms, tau, rec, S, info,
-            act):  # fmt: skip
-    """One control call: the torque into ``tau`` (clipped to the actuators ``act``) and its
-    record; False on a failure."""
-    tq, base = control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms)
-    if not math.isfinite(tq[0] + tq[1] + tq[2] + tq[3]):
-        info[0], info[1], info[2] = FAILED, F_TORQUE, t
-        for i in range(4):
-            info[3 + i] = tq[i]
-        return False
-    if mode == FLIGHT and P[P_LANDING_WINDOW] > 0.0:
-        landing_guard(tq, q, v, int(P[P_PRIMARY]), tab, terms[6], terms[7], P[P_LANDING_WINDOW],
-                      P[P_LANDING_FORCE])  # fmt: skip
-    saturate(tq, v, act)
-    tau[:] = tq
-    _record_call(P, kind, sa, ta, t_apex, t, mode, terms[2], base, rec, S)
-    return True
-
-
-@jit
-def _record_call(P, kind, sa, ta, t_apex, t, mode, com, base, rec, S):
-    """Record a control call: time, mode, COM (``all_terms``' COM is ``kernel.com``'s, the
-    same sums) and the COM reference, the references' base path when it is the one the mode
-    asks for (:meth:`SlipEmbeddingController.reference`)."""
+def _record_call(P, kind, sa, ta, t_apex, t, mode, com, ref, rec, S):
+    """Record a control call: time, mode, the plant's COM and the controller's COM
+    reference ``ref`` (the law's base path when it is the one the mode asks for)."""
     CT, CM, CC, CR = rec[5], rec[6], rec[7], rec[8]
     nc = int(S[S_NC])
     CT[nc, 0] = t
     CM[nc, 0] = mode
     CC[nc, :2] = com
-    if (mode != FLIGHT) == (P[P_KIND] != 0):
-        CR[nc, :2] = base
+    if S[S_GIVEN] != 0.0 or (mode != FLIGHT) == (P[P_KIND] != 0):
+        CR[nc, :2] = ref
     else:
-        CR[nc, :2] = _reference(P, kind, sa, ta, t_apex, t, mode)
+        CR[nc, :2] = task_law.reference(P, kind, sa, ta, t_apex, t, mode)
     S[S_NC] = nc + 1
 
 
 @jit
-def _needs_python(P, t, mode):
-    """The Python controller decides at this control call: the apex update is due."""
-    return mode == FLIGHT and P[P_APEX_PENDING] != 0.0 and t >= P[P_PLAN_T0]
+def _plant_com(terms, q, v, tab):
+    """The plant's COM at ``(q, v)`` from its terms there (``all_terms``' COM is
+    ``kernel.com``'s, the same sums; the Pinocchio twin reads ``PlanarBiped.com``)."""
+    return terms[2]
+
+
+def _pin_plant_com(terms, q, v, robot):
+    return _pin_com(q, v, robot)
 
 
 @jit
-def _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, terms, tau,
-                   rec, S, info, act):  # fmt: skip
+def _controller_state(q, v, cfg, st, samples):
+    """What the controller sees now (:func:`runlab.biped.sensing.seen`)."""
+    if cfg[C_EXACT] != 0.0:
+        return q, v
+    return sensing.seen(int(cfg[C_DELAY]), st, samples)
+
+
+@jit
+def _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, ctab, ltab,
+                   terms, tau, ref, rec, S, info, cfg, st, samples):  # fmt: skip
     """A control call at the loop's control point ``which`` (1-3): 0 when the torque is in
-    ``tau``; else ``info`` says why Python must act (the apex update) or what failed."""
-    if _needs_python(P, t, mode):
-        info[0], info[1] = NEED_CONTROL, which
-        return 1
-    if not _torque(P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, terms, tau, rec, S,
-                   info, act):  # fmt: skip
-        return 2
+    ``tau`` (clipped to the plant's actuators) and recorded; 1 when Python must act first
+    (``info``: a decision, or a torque of its own); 2 on a failure."""
+    if cfg[C_LAW] == 0.0:
+        if S[S_GIVEN] == 0.0:
+            info[0], info[1] = NEED_TORQUE, which
+            return 1
+        tq = tau.copy()
+        base = ref
+    else:
+        if mode == FLIGHT and P[P_APEX_PENDING] != 0.0 and t >= P[P_PLAN_T0]:
+            info[0], info[1] = NEED_CONTROL, which  # the apex update is due
+            return 1
+        qs, vs = _controller_state(q, v, cfg, st, samples)
+        tc = terms if cfg[C_SAME_TERMS] != 0.0 else all_terms(qs, vs, ctab)
+        tq, base = task_law.torque(P, Qc, Qt, kind, sa, ta, t_apex, t, qs, vs, mode, tc, ltab)
+        if not math.isfinite(tq[0] + tq[1] + tq[2] + tq[3]):
+            info[0], info[1], info[2] = FAILED, F_TORQUE, t
+            for i in range(4):
+                info[3 + i] = tq[i]
+            return 2
+    saturate(tq, v, cfg[C_ACT:C_ACT + 4])
+    tau[:] = tq
+    _record_call(P, kind, sa, ta, t_apex, t, mode, _plant_com(terms, q, v, tab), base, rec,
+                 S)  # fmt: skip
+    S[S_GIVEN] = 0.0
     return 0
 
 
@@ -321,8 +209,8 @@ def _flight_events(f, q, v, tab, ground):
 
 
 @jit
-def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, t_end, dt,
-             substeps, update_on_event, limits):  # fmt: skip
+def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S, rec, info,
+             at, t_end, cfg, sd, noise, st, samples):  # fmt: skip
     """Run the loop from the resume point ``at`` until Python must act; see the module.
 
     The model terms and the acceleration at the current state are kept while the state and
@@ -331,10 +219,10 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
     next tick's (the same functions on the same inputs: the same numbers).
     """
     T, Q, V, TAU, F = rec[0], rec[1], rec[2], rec[3], rec[4]
-    max_pitch, min_hip, leg_margin, friction, weight = (limits[0], limits[1], limits[2],
-                                                        limits[3], limits[4])  # fmt: skip
-    act = limits[5:9]
-    ground = limits[9:11]
+    max_pitch, min_hip, leg_margin = cfg[C_MAX_PITCH], cfg[C_MIN_HIP], cfg[C_LEG_MARGIN]
+    friction, weight = cfg[C_FRICTION], cfg[C_WEIGHT]
+    ground = cfg[C_GROUND:C_GROUND + 2]
+    dt, substeps = cfg[C_DT], cfg[C_SUBSTEPS]
     t = S[S_T]
     mode = int(S[S_MODE])
     n = int(S[S_N])
@@ -348,15 +236,22 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
             if not t < t_end - 1e-12:
                 info[0] = DONE
                 break
+            if S[S_PUSH] != 0.0 and t >= cfg[C_PUSH_TIME] - 1e-12:
+                S[S_T], S[S_MODE], S[S_N] = t, mode, n
+                info[0], info[1], info[2], info[3] = EVENT, 4, t, mode
+                return
             T[n, 0] = t
             Q[n] = q
             V[n] = v
             rec[9][n, 0] = mode
+            if cfg[C_EXACT] == 0.0:
+                sensing.sample_tick(q, v, sd, noise, st, samples)
             at = CONTROL_AT_TICK
         if at == CONTROL_AT_TICK or at == AFTER_UNLOAD:  # (after the unload: MODE[n] = FLIGHT)
             which = 1 if at == CONTROL_AT_TICK else 2
             got = _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab,
-                                 terms, tau, rec, S, info, act)  # fmt: skip
+                                 ctab, ltab, terms, tau, ref, rec, S, info, cfg, st,
+                                 samples)  # fmt: skip
             if got != 0:
                 S[S_T], S[S_MODE], S[S_N] = t, mode, n
                 return
@@ -380,9 +275,10 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
             S[S_H_SUB] = (t_tick_end - t) / substeps
             at = SUBSTEPS
         elif at == AFTER_EVENT:
-            if update_on_event:
+            if cfg[C_UPDATE_ON_EVENT] != 0.0:
                 got = _control_point(3, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab,
-                                     terms, tau, rec, S, info, act)  # fmt: skip
+                                     ctab, ltab, terms, tau, ref, rec, S, info, cfg, st,
+                                     samples)  # fmt: skip
                 if got != 0:
                     S[S_T], S[S_MODE], S[S_N] = t, mode, n
                     return
@@ -500,6 +396,34 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, 
     S[S_T], S[S_MODE], S[S_N] = t, mode, n
 
 
+_LOOP_NAMES = ("_record_call", "_controller_state", "_control_point", "_stance_events",
+               "_flight_events", "_segment")  # fmt: skip
+_TWINS: dict[bool, types.SimpleNamespace] = {}
+
+
+def python_twins(pinocchio: bool) -> types.SimpleNamespace:
+    """The loop as plain Python, from the compiled functions' own code: the law's twins
+    (:func:`runlab.biped.task_law.python_twins`) and, with ``pinocchio``, the plant's model
+    read from :class:`~runlab.biped.model.PlanarBiped` (the twins of
+    :mod:`runlab.biped.dynamics`). The linear algebra and the sensing stay compiled."""
+    if pinocchio not in _TWINS:
+        env = dict(globals())
+        env["task_law"] = task_law.python_twins()
+        if pinocchio:
+            dyn = _python_twins()
+            env.update(all_terms=_pin_all_terms, _plant_com=_pin_plant_com,
+                       rk4_from=dyn["rk4_from"],
+                       locate=dyn["locate"], impact=dyn["impact"], push=dyn["push"],
+                       kernel=types.SimpleNamespace(feet=_pin_feet,
+                                                    com_velocity=_pin_com_velocity))  # fmt: skip
+        for name in _LOOP_NAMES:
+            py = globals()[name].py_func
+            env[name] = types.FunctionType(py.__code__, env, name, py.__defaults__)
+        env["push"] = env.get("push", push)
+        _TWINS[pinocchio] = types.SimpleNamespace(segment=env["_segment"], push=env["push"])
+    return _TWINS[pinocchio]
+
+
 _EVENT_NAMES = ("touchdown", "liftoff", "apex", "liftoff")
 
 
@@ -524,31 +448,85 @@ def _failure_message(code: int, info: np.ndarray, opt) -> tuple[str, str]:
     return "friction_exceeded", f"|lambda_x|/lambda_y = {info[3]:.2f} > mu = {opt.friction}"
 
 
-def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None,
-                      progress: Callable | None, res, arrays, fail: Callable,
-                      record: Callable, event: Callable):  # fmt: skip
-    """Run the closed loop compiled, for :func:`runlab.biped.simulate.simulate`.
+def engine_of(controller, opt, robot) -> tuple[str, str, bool]:
+    """``(engine, reason, law)``: which path runs (see the module) and why, and whether the
+    loop runs the controller's law itself."""
+    from runlab.biped.controller import SlipEmbeddingController
 
-    ``controller`` is a :class:`SlipEmbeddingController` on the compiled backend; ``res``
-    the :class:`~runlab.biped.simulate.BipedResult` being built, ``arrays`` its preallocated
-    time series, ``q``, ``v`` the state (advanced in place), and ``fail``, ``record``,
-    ``event`` the simulator's own hooks (a failure, a controller record, an event with its
-    ``notify``). Returns
-    ``(t, q, v, mode, n)`` at the end.
-    """
-    tab = kernel.tables(robot.params)
-    T, Q, V, TAU, F, MODE = arrays
+    if opt.engine == "python":
+        engine, why = "python", "engine='python': the reference path, uncompiled"
+    elif opt.dynamics != "compiled":
+        engine, why = "python", f"dynamics={opt.dynamics!r}: the plant's model runs in Python"
+    else:
+        engine, why = "compiled", "the loop runs the controller's law compiled"
+    cls = type(controller)
+    own = isinstance(controller, SlipEmbeddingController) and all(
+        getattr(cls, name) is getattr(SlipEmbeddingController, name)
+        for name in ("control", "decide", "reference", "program", "current_program"))
+    if not own:
+        why = (f"{cls.__name__} is not runlab's task-space controller: its control() is "
+               "called at each tick")  # fmt: skip
+        return ("mixed" if engine == "compiled" else engine), why, False
+    if controller.backend != opt.dynamics:
+        why = (f"the controller's model terms come from {controller.backend.value!r}, the "
+               f"plant's from {opt.dynamics!r}: its control() is called at each tick")
+        return ("mixed" if engine == "compiled" else engine), why, False
+    return engine, why, True
+
+
+def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
+                   progress: Callable | None) -> BipedResult:  # fmt: skip
+    """The closed loop on runlab's plant, for :func:`runlab.biped.simulate.simulate`."""
+    q, v = start_state(robot, q0, v0, t_end)
+    wall0 = time.perf_counter()
+    engine, why, law = engine_of(controller, opt, robot)
+    pinocchio = opt.dynamics == "pinocchio"
+    loop = python_twins(pinocchio) if engine == "python" else None
+    segment = loop.segment if loop is not None else _segment
+    push_fn = loop.push if loop is not None else push
+    res = new_result(robot, t_end, opt.dt)
+    res.engine, res.engine_reason = engine, why
+    T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
     n_max = T.shape[0]
     ncall = 2 * n_max + 16
     rec = (T.reshape(-1, 1), Q, V, TAU, F, np.zeros((ncall, 1)), np.zeros((ncall, 1)),
            np.zeros((ncall, 2)), np.zeros((ncall, 2)), np.zeros((n_max, 1)))  # fmt: skip
+    tab = robot if pinocchio else kernel.tables(robot.params)
+    if law:
+        ctab = controller._model
+        ltab = controller._tab
+    else:
+        ctab, ltab = tab, kernel.tables(robot.params)
+    same_model = law and controller.robot.params == robot.params
+    sensors = Sensing(opt, n_max)
+    cfg = np.zeros(C_SIZE)
+    cfg[C_MAX_PITCH], cfg[C_MIN_HIP], cfg[C_LEG_MARGIN] = (opt.max_pitch, opt.min_hip_height,
+                                                           opt.leg_margin)  # fmt: skip
+    cfg[C_FRICTION], cfg[C_WEIGHT] = opt.friction, robot.total_mass * robot.params.gravity
+    cfg[C_ACT:C_ACT + 4] = opt.actuators.as_array()
+    cfg[C_GROUND:C_GROUND + 2] = opt.ground
+    cfg[C_LAW], cfg[C_SAME_TERMS] = law, same_model and sensors.exact
+    cfg[C_EXACT], cfg[C_DELAY] = sensors.exact, opt.sensor_delay
+    cfg[C_PUSH_TIME], cfg[C_SUBSTEPS], cfg[C_DT] = opt.push_time, opt.substeps, opt.dt
+    cfg[C_UPDATE_ON_EVENT] = opt.update_on_event
     S = np.zeros(S_SIZE)
     S[S_MODE] = FLIGHT
+    S[S_PUSH] = opt.push_impulse != 0.0
     info = np.zeros(8)
     tau = np.zeros(4)
-    weight = robot.total_mass * robot.params.gravity
-    limits = np.concatenate([[opt.max_pitch, opt.min_hip_height, opt.leg_margin, opt.friction,
-                              weight], opt.actuators.as_array(), opt.ground])  # fmt: skip
+    ref = np.full(2, np.nan)
+    reference = getattr(controller, "reference", None)
+
+    def fail(reason: str, message: str, tt: float) -> None:
+        res.failure = Failure(reason, message, tt, np.concatenate([q, v]))
+
+    def record(kind: str, value: Any) -> None:
+        res.records[kind].append(value)
+
+    def seen() -> tuple[np.ndarray, np.ndarray]:
+        if sensors.exact:
+            return q, v
+        return sensors.seen(q, v)
 
     try:
         controller.start(0.0, q, v, record)
@@ -556,12 +534,12 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
         fail(err.reason, str(err), 0.0)
     at = AT_TICK
     while res.failure is None:
-        prog = controller.program()
-        P, Qc, Qt, (kind, args, t_apex) = prog
-        sa, ta = (args, _DUMMY_TSLIP) if kind == 0 else (_DUMMY_SLIP, args)
+        P, Qc, Qt, kind, sa, ta, t_apex = (controller.current_program() if law else _NO_PROGRAM)
+        sensors.reserve(n_max - int(S[S_N]) + 2)
         try:
-            _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, q, v, tau, S, rec, info, at, t_end,
-                     opt.dt, opt.substeps, opt.update_on_event, limits)  # fmt: skip
+            segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S, rec,
+                    info, at, t_end, cfg, sensors.sd, sensors.noise, sensors.st,
+                    sensors.samples)  # fmt: skip
         except np.linalg.LinAlgError:
             fail("task_singular", "the task-space matrix E1 S^T is singular", float(S[S_T]))
             break
@@ -576,21 +554,44 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
             fail(reason, message, float(info[2]))
             break
         if code == NEED_CONTROL:  # the controller decides in Python, the torque is compiled
-            which = int(info[1])
             try:
-                controller.decide(t, q, v, mode)
+                controller.decide(t, *seen(), mode)
             except StepFailure as err:
                 fail(err.reason, str(err), t)
                 break
-            at = (CONTROL_AT_TICK, AFTER_UNLOAD, AFTER_EVENT)[which - 1]
+            at = RESUME[int(info[1]) - 1]
             if stop is not None and stop(res):  # the apex update records a stride
                 S[S_STOP] = 1.0
             continue
+        if code == NEED_TORQUE:  # the controller's own control call, in Python
+            qs, vs = seen()
+            tq = checked_torque(controller, t, qs.copy(), vs.copy(), mode, fail)
+            if tq is None:
+                break
+            tau[:] = tq
+            ref[:] = reference(t, mode) if reference is not None else np.nan
+            S[S_GIVEN] = 1.0
+            at = RESUME[int(info[1]) - 1]
+            if stop is not None and stop(res):
+                S[S_STOP] = 1.0
+            continue
         kind_ev, tt, leg = int(info[1]), float(info[2]), int(info[3])
+        if kind_ev == 4:  # a push at this tick, before its state is recorded
+            v[:] = push_fn(q, v, opt.push_impulse, mode, tab)
+            record("push", (t, opt.push_impulse))
+            S[S_PUSH] = 0.0
+            at = AT_TICK
+            continue
         if kind_ev == 2:
             res.apexes.append({"t": tt, "q": q.copy(), "v": v.copy(), "com": robot.com(q),
                                "vcom": robot.com_velocity(q, v)})  # fmt: skip
-        event(_EVENT_NAMES[kind_ev], tt, leg)
+        name = _EVENT_NAMES[kind_ev]
+        res.events.append((tt, name, leg))
+        res.event_count[name] += 1
+        try:
+            controller.notify(name, tt, *sensors.measure(q, v), leg)
+        except StepFailure as err:
+            fail(err.reason, str(err), tt)
         if kind_ev == 3:  # the liftoff at a tick boundary
             S[S_MODE], S[S_HAS_ANCHOR] = FLIGHT, 0.0
             MODE[n] = FLIGHT
@@ -598,6 +599,8 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
             at = AFTER_UNLOAD
         else:  # a contact switch recomputes the torque (update_on_event), an apex does not
             at = AFTER_EVENT if kind_ev < 2 else SUBSTEPS
+        if res.failure is not None:
+            break
         if progress is not None:
             progress(tt)
         if stop is not None and stop(res):
@@ -610,10 +613,9 @@ def simulate_compiled(robot, controller, q, v, t_end, opt, stop: Callable | None
     res.control_mode = rec[6][:nc, 0].astype(int)
     res.control_com = rec[7][:nc].copy()
     res.control_ref = rec[8][:nc].copy()
-    return float(S[S_T]), q, v, int(S[S_MODE]), n
+    return finish(res, n, float(S[S_T]), q, v, int(S[S_MODE]), None, wall0)
 
 
-_DUMMY_SLIP = (np.zeros(3), np.zeros(2), np.zeros(4), np.zeros(2), np.zeros((2, 4)),
-               np.zeros((2, 2)), np.zeros(7))  # fmt: skip
-_DUMMY_TSLIP = (np.zeros(4), np.zeros(4), np.zeros(6), np.zeros(2), np.zeros((2, 6)),
-                np.zeros((2, 3)), (0.0,) * 10)  # fmt: skip
+#: The program of a controller whose law runs in Python (the loop does not read it).
+_NO_PROGRAM = (np.zeros(30), np.zeros((7, 6, 2)), np.zeros((7, 2)), 0, task_law.NO_SLIP,
+               task_law.NO_TSLIP, 0.0)  # fmt: skip

@@ -44,21 +44,18 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from runlab.biped import kernel
+from runlab.biped import kernel, task_law
 from runlab.biped import program as layout
 from runlab.biped.actuators import NO_LIMITS, ActuatorParams
 from runlab.biped.controller_params import ControllerParams
-from runlab.biped.dynamics import FLIGHT, Backend, BipedDynamics
-from runlab.biped.landing import landing_guard
+from runlab.biped.dynamics import FLIGHT, Backend, _pin_all_terms
 from runlab.biped.model import TH, PlanarBiped
-from runlab.biped.osc import osc_affine
 from runlab.biped.planners import MeasuredState, SlipStride, ballistic
-from runlab.biped.priority import limited_solve
+from runlab.biped.program import REF_FLIGHT, REF_STANCE
 from runlab.biped.trajectories import Blend, Quintic, SwingPath
 from runlab.errors import RunlabError, StepFailure
 from runlab.hybrid.protocols import StepPlanner, StridePlan
@@ -70,25 +67,6 @@ from runlab.tslip import simulate_step as tslip_step
 from runlab.tslip.model import hip_state
 
 Record = Callable[[str, Any], None]
-
-#: Which references are installed (the layout of :meth:`SlipEmbeddingController.program`).
-REF_FLIGHT = 0
-REF_STANCE = 1
-
-
-@dataclass
-class _Ref:
-    """A reference of one task (2-vector): function of t -> (p, v, a)."""
-
-    fn: object
-    blend: Blend | None = None
-
-    def __call__(self, t: float):
-        p, v, a = self.fn(t)
-        if self.blend is not None:
-            bp, bv, ba = self.blend(t)
-            return p + bp, v + bv, a + ba
-        return p, v, a
 
 
 class SlipEmbeddingController:
@@ -121,7 +99,10 @@ class SlipEmbeddingController:
         actuators: ActuatorParams | None = None,
     ) -> None:
         self.backend = Backend.parse(dynamics)
-        self._terms = BipedDynamics(robot, self.backend).terms
+        # The model terms the law reads, as kernel.all_terms' tuple, from either backend.
+        self._tab = kernel.tables(robot.params)
+        self._model = self._tab if self.backend is Backend.COMPILED else robot
+        self._terms = kernel.all_terms if self.backend is Backend.COMPILED else _pin_all_terms
         self.robot = robot
         self.planner = planner
         self.p = params or ControllerParams()
@@ -137,13 +118,12 @@ class SlipEmbeddingController:
         self._foot_x_target = 0.0
         self._foot_y = None
         self._lift = None
-        self._refs: list[_Ref] = []
+        self._blends: list[Blend] = []  # of the two tasks, from the last reference switch
         self._ref_kind = REF_FLIGHT
-        self._slip_cache: tuple = (None, None, None, None)  # (t, plan, td_shift, state)
+        self._program: tuple | None = None  # program(), until the next decision
         self._landing_force = self.p.landing_load * robot.total_mass * self.g  # [N]
         self.actuators = actuators or NO_LIMITS
         self._act = self.actuators.as_array()
-        self._tab = kernel.tables(robot.params) if self.p.landing_window > 0 else None
         # The ground level the controller believes in [m]: the height of the last stance
         # foot, measured at its touchdown. Plans are made relative to it.
         self._ground = 0.0
@@ -188,52 +168,12 @@ class SlipEmbeddingController:
         return Quintic.fit(t, t + self.p.lift_time, y0, 0.0, self.p.lift_accel,
                            max(self._ground + self.p.clearance, y0), 0.0, 0.0)  # fmt: skip
 
-    def _primary_foot(self, t):
-        py, vy, ay = self._foot_y(t)
-        t1 = self._foot_y.t1
-        if t > t1:  # late touchdown (lower ground): the leg keeps its touchdown vector and
-            # extends at the landing speed, so the foot falls with the body
-            c, cv, ca = self._ballistic(t)
-            c1 = self._ballistic(t1)[0]
-            land = self.p.land_speed
-            py = np.full(1, c[1] - (c1[1] - py[0]) - land * (t - t1))
-            vy, ay = np.full(1, cv[1] - land), np.full(1, ca[1])
-        if t >= self._foot_x.t1:  # late touchdown: hold the target in the world
-            return (np.array([self._foot_x_target, py[0]]), np.array([0.0, vy[0]]),
-                    np.array([0.0, ay[0]]))  # fmt: skip
-        u, du, ddu = self._foot_x(t)
-        c, cv, ca = self._ballistic(t)
-        return (np.array([c[0] + u[0], py[0]]), np.array([cv[0] + du[0], vy[0]]),
-                np.array([ca[0] + ddu[0], ay[0]]))  # fmt: skip
-
-    # ---------------------------------------------------------------- references
-    def _flight_refs(self):
-        def primary(t):
-            c, cv, ca = self._ballistic(t)
-            f, fv, fa = self._primary_foot(t)
-            return c - f, cv - fv, ca - fa
-
-        def secondary(t):
-            w, wv, wa = primary(t)
-            c, cv, ca = self._ballistic(t)
-            h, hv, ha = self._lift(t)
-            return (np.array([-w[0], c[1] - h[0]]), np.array([-wv[0], cv[1] - hv[0]]),
-                    np.array([-wa[0], ca[1] - ha[0]]))  # fmt: skip
-
-        return primary, secondary
-
-    def _plan_time(self, t: float) -> float:
-        """Time in the planned stride, re-anchored to the actual touchdown."""
-        return t - self._plan.t0 - self._td_shift
-
-    def _slip_com(self, t):
-        # The stance references and the simulator ask for the same instant several times.
-        t0, plan, shift, state = self._slip_cache
-        if not (t0 == t and plan is self._plan and shift == self._td_shift):
-            c, cv, ca = self._plan.com_state_at(self._plan_time(t))
-            state = (c + np.array([0.0, self._ground]), cv, ca)
-            self._slip_cache = (t, self._plan, self._td_shift, state)
-        return state
+    def _primary_foot(self, t: float):
+        """The primary foot's desired position, velocity and acceleration at ``t`` in flight
+        (:func:`~runlab.biped.task_law.primary_foot`, the law's own path)."""
+        P, Qc, Qt, _ = self.program()
+        x, y, vx, vy, ax, ay = task_law.primary_foot(P, Qc, Qt, t)
+        return np.array([x, y]), np.array([vx, vy]), np.array([ax, ay])
 
     def _above_ground(self, c: np.ndarray) -> np.ndarray:
         """A COM position with its height above the believed ground."""
@@ -318,33 +258,18 @@ class SlipEmbeddingController:
         plan = self._plan
         return 0.5 * (plan.t_touchdown + plan.t_liftoff)
 
-    def _loading(self, t: float) -> bool:
-        """In the first half of the planned stance."""
-        return self._plan_time(t) < self._load_end()
-
-    def _stance_refs(self):
-        foot = self._stance_foot
-        clear = self._ground + self.p.clearance
-
-        def primary(t):
-            c, cv, ca = self._slip_com(t)
-            return c - foot, cv, ca
-
-        def secondary(t):
-            c, cv, ca = self._slip_com(t)
-            return (np.array([-(c[0] - foot[0]), c[1] - clear]), np.array([-cv[0], cv[1]]),
-                    np.array([-ca[0], ca[1]]))  # fmt: skip
-
-        return primary, secondary
-
-    def _install(self, t, q, v, fns) -> None:
-        """New references with blends from the measured task state."""
+    def _install(self, t: float, q: np.ndarray, v: np.ndarray, kind: int) -> None:
+        """Switch to the references of ``kind`` (``REF_FLIGHT``/``REF_STANCE``), with blends
+        from the measured task state onto them."""
+        self._ref_kind = kind
+        self._blends = []
+        P, Qc, Qt, (dense_kind, args, t_apex) = self.program()
+        sa, ta = (args, task_law.NO_TSLIP) if dense_kind == 0 else (task_law.NO_SLIP, args)
+        p, vel, _, _ = task_law.base_refs(P, Qc, Qt, dense_kind, sa, ta, t_apex, t)
         w, wd = self._task_state(q, v)
-        self._refs = []
-        for i, fn in enumerate(fns):
-            p, vel, _ = fn(t)
-            blend = Blend(t, self.p.blend_time, w[2 * i:2 * i + 2] - p, wd[2 * i:2 * i + 2] - vel)
-            self._refs.append(_Ref(fn, blend))
+        self._blends = [Blend(t, self.p.blend_time, w[2 * i:2 * i + 2] - p[2 * i:2 * i + 2],
+                              wd[2 * i:2 * i + 2] - vel[2 * i:2 * i + 2]) for i in range(2)]
+        self._program = None
 
     def _task_state(self, q, v):
         r = self.robot
@@ -364,8 +289,7 @@ class SlipEmbeddingController:
         self._fit_primary_foot(t, f, fv, np.zeros(2))
         sec = r.foot_position(q, lifted)
         self._lift = self._lift_trajectory(t, sec[1])
-        self._ref_kind = REF_FLIGHT
-        self._install(t, q, v, self._flight_refs())
+        self._install(t, q, v, REF_FLIGHT)
 
     # ---------------------------------------------------------------- interface
     def start(self, t: float, q: np.ndarray, v: np.ndarray, record: Record | None = None) -> None:
@@ -374,6 +298,7 @@ class SlipEmbeddingController:
         ``"foot_error"``: touchdown foot x minus its target [m])."""
         self._record = record or _ignore
         self._start_flight(t, q, v, 1 - self.primary)
+        self._program = None
 
     def notify(self, event: str, t: float, q: np.ndarray, v: np.ndarray, leg: int) -> None:
         """React to a contact event (``"touchdown"`` or ``"liftoff"`` of ``leg``)."""
@@ -389,8 +314,7 @@ class SlipEmbeddingController:
             self._record("foot_error", float(self._stance_foot[0] - self._plan.foot_x))
             if self._apex_pending:  # touchdown before the apex tick: apply the apex update now
                 self._apex_update(t, q, v)
-            self._ref_kind = REF_STANCE
-            self._install(t, q, v, self._stance_refs())
+            self._install(t, q, v, REF_STANCE)
         elif event == "liftoff":
             cv = r.com_velocity(q, v)
             if cv[1] <= 0.0:
@@ -398,6 +322,7 @@ class SlipEmbeddingController:
             # The just-lifted leg becomes the secondary; the swing leg becomes primary.
             self.primary = 1 - leg
             self._start_flight(t, q, v, leg)
+        self._program = None
 
     def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
         """The planner's apex decision (foot placement, Sec. IV-B) and the re-aimed foot."""
@@ -460,8 +385,8 @@ class SlipEmbeddingController:
             put(layout.Q_LIFT, self._lift)
         else:
             P[layout.P_FOOT : layout.P_FOOT + 2] = self._stance_foot
-        for i, ref in enumerate(self._refs):
-            put(layout.Q_BLEND + i, ref.blend._q)
+        for i, blend in enumerate(self._blends):
+            put(layout.Q_BLEND + i, blend._q)
         plan = self._plan
         P[layout.P_PLAN_T0], P[layout.P_TD_SHIFT] = plan.t0, self._td_shift
         P[layout.P_LOAD_END] = self._load_end()
@@ -472,9 +397,28 @@ class SlipEmbeddingController:
         P[layout.P_LAND_SPEED] = p.land_speed
         return P, Qc, Qt, plan.dense()
 
+    def current_program(self) -> tuple:
+        """:meth:`program` as the law reads it, ``(P, Qc, Qt, kind, sa, ta, t_apex)``, kept
+        until the next decision."""
+        if self._program is None:
+            P, Qc, Qt, (kind, args, t_apex) = self.program()
+            sa, ta = (args, task_law.NO_TSLIP) if kind == 0 else (task_law.NO_SLIP, args)
+            self._program = (P, Qc, Qt, kind, sa, ta, t_apex)
+        return self._program
+
+    def planned_com_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The plan's COM position, velocity and acceleration at ``t`` [m, m/s, m/s^2],
+        re-anchored at the touchdown and above the believed ground
+        (:func:`~runlab.biped.task_law.plan_com`, what the stance law tracks)."""
+        P, _, _, kind, sa, ta, t_apex = self.current_program()
+        x, y, vx, vy, ax, ay = task_law.plan_com(P, kind, sa, ta, t_apex, t)
+        return np.array([x, y]), np.array([vx, vy]), np.array([ax, ay])
+
     def reference(self, t: float, mode: int) -> np.ndarray:
-        """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""
-        return self._slip_com(t)[0] if mode != FLIGHT else self._ballistic(t)[0]
+        """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight
+        (:func:`~runlab.biped.task_law.reference`)."""
+        P, _, _, kind, sa, ta, t_apex = self.current_program()
+        return task_law.reference(P, kind, sa, ta, t_apex, t, mode)
 
     def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> None:
         """The decision that a control call may have to make first: the apex update of the
@@ -482,44 +426,21 @@ class SlipEmbeddingController:
         if mode == FLIGHT and self._apex_pending and t >= self._plan.t0:
             self._stance_foot = None
             self._apex_update(t, q, v)
+            self._program = None
 
     def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
-        """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick."""
+        """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick: the
+        decision due first (:meth:`decide`), then the law
+        (:func:`runlab.biped.task_law.torque`) on this controller's model terms."""
         self.decide(t, q, v, mode)
-        T = self._terms(q, v)
-        legs = (self.primary, 1 - self.primary)
-        Jf_all, dJf_all = T.Jfeet, T.dJfeet_v
-        Jw = np.vstack([T.Jcom - Jf_all[leg] for leg in legs])
-        dJw_v = np.concatenate([T.dJcom_v - dJf_all[leg] for leg in legs])
-        w = np.concatenate([T.com - T.feet[leg] for leg in legs])
-        wd = Jw @ v
-        A, b = osc_affine(T.M, T.h, Jw, dJw_v, Jf_all, dJf_all, mode)
-        ref = np.empty(4)
-        ref_v = np.empty(4)
-        ref_a = np.empty(4)
-        for i, r in enumerate(self._refs):
-            p, vv, a = r(t)
-            ref[2 * i:2 * i + 2], ref_v[2 * i:2 * i + 2], ref_a[2 * i:2 * i + 2] = p, vv, a
-        wdd = ref_a + self.p.kd * (ref_v - wd) + self.p.kp * (ref - w)
-        if mode != FLIGHT:
-            # lambda = m (r_COM'' + g) with the stance foot fixed (w1 = r_COM - r_f1).
-            g = self.g
-            if self._loading(t):
-                wdd[1] = max(wdd[1], -g * (1.0 - self.p.min_load))
-            limit = self.p.command_friction * max(wdd[1] + g, 0.0)
-            wdd[0] = min(max(wdd[0], -limit), limit)
+        P, Qc, Qt, kind, sa, ta, t_apex = self.current_program()
+        terms = self._terms(q, v, self._model)
         try:
-            if self.actuators.enabled:
-                tau = limited_solve(A, wdd - b, v, self._act)[0]
-            else:
-                tau = np.linalg.solve(A, wdd - b)
+            return task_law.torque(P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, terms,
+                                   self._tab)[0]  # fmt: skip
         except np.linalg.LinAlgError:
             raise StepFailure("task_singular", "the task-space matrix E1 S^T is singular",
                               time=t) from None  # fmt: skip
-        if mode == FLIGHT and self._tab is not None:
-            landing_guard(tau, q, v, self.primary, self._tab, T.feet, T.Jfeet,
-                          self.p.landing_window, self._landing_force)  # fmt: skip
-        return tau
 
 
 def _ignore(kind: str, value: Any) -> None:

@@ -44,13 +44,13 @@ from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
 from runlab.biped.result import (
     ControlLog,
-    Sensor,
     checked_torque,
     finish,
     new_result,
     pose_failure,
     start_state,
 )
+from runlab.biped.sensing import Sensing
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.hybrid.failure import Failure
 from runlab.hybrid.protocols import Controller
@@ -280,10 +280,11 @@ def simulate_mujoco(
     res = new_result(robot, t_end, opt.dt)
     T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
     res.plant = "mujoco"
+    res.engine, res.engine_reason = "mujoco", "plant='mujoco': MuJoCo steps the robot"
     mode, t, n = FLIGHT, 0.0, 0
     foot_anchor, t_landed, unloaded = None, 0.0, 0
     log = ControlLog(controller)
-    sensor = Sensor(opt)
+    sensor = Sensing(opt, len(res.t))
     wall0 = time.perf_counter()
 
     def fail(reason: str, message: str, tt: float) -> None:

@@ -3,6 +3,10 @@ loop (:meth:`runlab.biped.controller.SlipEmbeddingController.program`,
 :mod:`runlab.biped.compiled_loop`).
 """
 
+#: Which references are installed (``P[P_KIND]``).
+REF_FLIGHT = 0
+REF_STANCE = 1
+
 # Layout of the scalar program P (SlipEmbeddingController.program).
 P_KIND = 0  # REF_FLIGHT or REF_STANCE
 P_PRIMARY = 1

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections import defaultdict, deque
+from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -39,6 +39,13 @@ class BipedResult(HasFailure):
     records : dict of list
         What the controller reported, by kind (``record(kind, value)``).
     failure : Failure or None
+    engine : str
+        Which path ran the loop: ``"compiled"`` (the loop and the controller's law
+        compiled), ``"mixed"`` (the loop compiled, the controller's ``control`` called in
+        Python at each tick), ``"python"`` (the reference path, uncompiled) or ``"mujoco"``
+        (MuJoCo's loop); see :mod:`runlab.biped.compiled_loop`.
+    engine_reason : str
+        Why that path ran.
     """
 
     t: np.ndarray
@@ -62,6 +69,8 @@ class BipedResult(HasFailure):
     plant: str = "runlab"
     max_penetration: float = 0.0  # [m], MuJoCo's soft contact only
     max_loop_error: float = 0.0  # [m], MuJoCo's soft loop closure only
+    engine: str = "compiled"
+    engine_reason: str = ""
 
     @property
     def sim_time_s(self) -> float:
@@ -145,37 +154,6 @@ class ControlLog:
         self.mode.append(mode)
         self.com.append(com)
         self.ref.append(self.reference(t, mode) if self.reference is not None else self.NO_REF)
-
-
-class Sensor:
-    """What the controller sees: the state with Gaussian sensor noise (joint angles and the
-    pitch, and their rates; the hip exactly), ``sensor_delay`` ticks old."""
-
-    def __init__(self, opt) -> None:
-        from runlab.biped.coordinates import NQ
-
-        self.exact = opt.exact_sensing
-        self.rng = np.random.default_rng(opt.sensor_seed)
-        self.sd_q = np.array([0.0, 0.0, opt.imu_noise] + [opt.encoder_noise] * 4)
-        self.sd_v = np.array([0.0, 0.0, opt.imu_rate_noise] + [opt.encoder_rate_noise] * 4)
-        self.samples: deque = deque(maxlen=opt.sensor_delay + 1)
-        self.nq = NQ
-
-    def measure(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """One noisy sample of ``(q, v)`` (the state itself with exact sensing)."""
-        if self.exact:
-            return q, v
-        return (q + self.sd_q * self.rng.standard_normal(self.nq),
-                v + self.sd_v * self.rng.standard_normal(self.nq))  # fmt: skip
-
-    def tick(self, q: np.ndarray, v: np.ndarray) -> None:
-        """Sample at a control tick (nothing to keep with exact sensing)."""
-        if not self.exact:
-            self.samples.append(self.measure(q, v))
-
-    def seen(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The delayed sample the controller acts on (the true state with exact sensing)."""
-        return self.samples[0] if self.samples else (q, v)
 
 
 def pose_failure(q: np.ndarray, opt, gaps: np.ndarray | None = None,
