@@ -38,6 +38,7 @@ import numpy as np
 
 from runlab.biped.actuators import ActuatorParams
 from runlab.biped.controller import ControllerParams, SlipEmbeddingController
+from runlab.biped.initial import initial_state
 from runlab.biped.model import PlanarBiped
 from runlab.biped.planners import MeasuredState, StepStride, StrideLog, ballistic
 from runlab.errors import InvalidParameter, StepFailure
@@ -52,8 +53,6 @@ SLIP_REST_LENGTH = 0.65
 
 def nominal_hip_offset(robot: PlanarBiped) -> float:
     """COM-to-hip distance [m] in the nominal apex posture (upright, legs 0.5 m long)."""
-    from runlab.biped.run import initial_state
-
     q, _ = initial_state(robot, ApexState(1.0, 0.0))
     return float(robot.com(q)[1] - q[1])
 
