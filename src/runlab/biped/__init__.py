@@ -1,11 +1,13 @@
 """Full-order planar biped with point feet and ATRIAS-like parallelogram legs (Secer & Cinar).
 
 Layers, bottom up: :mod:`~runlab.biped.params` and :mod:`~runlab.biped.model` (Pinocchio) with
-its compiled twin :mod:`~runlab.biped.kernel`; :mod:`~runlab.biped.dynamics` (contact,
-impact, RK4, events on either backend); the planners (:mod:`~runlab.biped.planners`,
+its compiled twin :mod:`~runlab.biped.kernel`, the equations of motion
+:mod:`~runlab.biped.equations` (contact, impact, on either backend) and the apex posture
+:mod:`~runlab.biped.initial`; the planners (:mod:`~runlab.biped.planners`,
 :mod:`~runlab.biped.trunk`) and the task-space controller
-(:mod:`~runlab.biped.controller`); the simulator (:mod:`~runlab.biped.simulate`); and
-:func:`run`, the closed loop.
+(:mod:`~runlab.biped.controller`), which import none of what follows; the plant
+:mod:`~runlab.biped.dynamics` (RK4, events); the simulator (:mod:`~runlab.biped.simulate`);
+and :func:`run`, the closed loop.
 """
 
 

@@ -53,9 +53,10 @@ from runlab.biped import kernel
 from runlab.biped import program as layout
 from runlab.biped.actuators import NO_LIMITS, ActuatorParams
 from runlab.biped.controller_params import ControllerParams
-from runlab.biped.dynamics import FLIGHT, Backend, BipedDynamics
+from runlab.biped.equations import FLIGHT, model_terms
 from runlab.biped.landing import landing_guard
 from runlab.biped.model import TH, PlanarBiped
+from runlab.biped.options import Backend
 from runlab.biped.osc import osc_affine
 from runlab.biped.planners import MeasuredState, SlipStride, ballistic
 from runlab.biped.priority import limited_solve
@@ -105,7 +106,7 @@ class SlipEmbeddingController:
     params
         Gains and shaping.
     dynamics
-        Where the model terms come from (:class:`~runlab.biped.dynamics.Backend`); the two
+        Where the model terms come from (:class:`~runlab.biped.options.Backend`); the two
         agree to rounding.
     actuators
         The joints' torque limits the controller plans within (:mod:`runlab.biped.priority`:
@@ -121,7 +122,7 @@ class SlipEmbeddingController:
         actuators: ActuatorParams | None = None,
     ) -> None:
         self.backend = Backend.parse(dynamics)
-        self._terms = BipedDynamics(robot, self.backend).terms
+        self._terms = model_terms(robot, self.backend)
         self.robot = robot
         self.planner = planner
         self.p = params or ControllerParams()

@@ -1,18 +1,16 @@
 """Hybrid dynamics of the biped on the model terms ``(M, h, J, Jdot v)``: one implementation.
 
-Flight (Eq. 9), stance on a pinned point foot (Eqs. 6-8), the plastic impact (Eq. 10), the
-RK4 step under a held torque, the event functions and the event locator are written once
-here and compiled. They read the model through three functions, ``all_terms``, ``feet`` and
-``com_velocity``, with a model table ``tab``:
+The plant's side, on the equations of motion of :mod:`runlab.biped.equations` (flight,
+stance on a pinned point foot, the plastic impact, Eqs. 6-10): the RK4 step under a held
+torque, the event functions and the event locator are written once here and compiled. They
+read the model through three functions, ``all_terms``, ``feet`` and ``com_velocity``, with a
+model table ``tab``:
 
 - the **compiled** backend (default) is the closed form of :mod:`runlab.biped.kernel`;
 - the **Pinocchio** backend (the reference) runs the very same code objects as plain Python,
   with those three names bound to :class:`~runlab.biped.model.PlanarBiped` (see
   :func:`_python_twins`), so the two backends differ only in where ``M, h, J, Jdot v`` come
   from. Tests hold them equal to rounding.
-
-The constrained solve uses the Cholesky factor of ``M`` and the Schur complement
-``J M^-1 J^T``: ``[M, -J^T; J, 0] [qdd; lam] = [S^T tau - h; -Jdot v]`` (Eq. 8).
 """
 
 from __future__ import annotations
@@ -23,87 +21,16 @@ import types
 import numpy as np
 
 from runlab._jit import jit
-from runlab.biped import kernel
+from runlab.biped import equations, kernel
+from runlab.biped.equations import FLIGHT, impact, push, solve
 from runlab.biped.kernel import all_terms, com_velocity, dynamics_terms, feet
 from runlab.biped.model import PlanarBiped, Terms
 from runlab.biped.options import BACKENDS, Backend  # noqa: F401 (re-exported)
 from runlab.hybrid.events import bracket_update, trial_point
 
-FLIGHT = -1
-"""Contact mode of flight; modes 0 and 1 are stance on that leg."""
-
 EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1", ""),
           1: ("liftoff", "strike0", "")}  # fmt: skip
 """Names of the three event values of each mode (see :func:`events`)."""
-
-
-
-
-@jit
-def _cholesky(M):
-    """Lower Cholesky factor of a symmetric positive definite matrix."""
-    n = M.shape[0]
-    L = np.zeros((n, n))
-    for j in range(n):
-        s = M[j, j]
-        for k in range(j):
-            s -= L[j, k] * L[j, k]
-        L[j, j] = math.sqrt(s)
-        for i in range(j + 1, n):
-            s = M[i, j]
-            for k in range(j):
-                s -= L[i, k] * L[j, k]
-            L[i, j] = s / L[j, j]
-    return L
-
-
-@jit
-def _cho_solve(L, b):
-    n = L.shape[0]
-    y = np.empty(n)
-    for i in range(n):
-        s = b[i]
-        for k in range(i):
-            s -= L[i, k] * y[k]
-        y[i] = s / L[i, i]
-    x = np.empty(n)
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for k in range(i + 1, n):
-            s -= L[k, i] * x[k]
-        x[i] = s / L[i, i]
-    return x
-
-
-@jit
-def constrained(L, J, qf, dJv):
-    """``(qddot, lambda)`` of ``[M, -J^T; J, 0] [qdd; lam] = [M qf; -dJv]`` via the Schur
-    complement ``J M^-1 J^T`` (Eq. 8), with ``L`` the Cholesky factor of ``M``."""
-    X0 = _cho_solve(L, J[0].copy())
-    X1 = _cho_solve(L, J[1].copy())
-    s00 = J[0] @ X0
-    s01 = J[0] @ X1
-    s11 = J[1] @ X1
-    r0 = -dJv[0] - J[0] @ qf
-    r1 = -dJv[1] - J[1] @ qf
-    det = s00 * s11 - s01 * s01
-    lam = np.empty(2)
-    lam[0] = (s11 * r0 - s01 * r1) / det
-    lam[1] = (s00 * r1 - s01 * r0) / det
-    return qf + X0 * lam[0] + X1 * lam[1], lam
-
-
-@jit
-def solve(M, h, tau, mode, Jf, dJf):
-    """``(qddot, lambda)`` from the terms: flight (``mode < 0``, Eq. 9) or stance on foot
-    ``mode`` (Eqs. 6-8, ``lambda`` the ground force on the foot [N])."""
-    rhs = -h
-    rhs[3:] += tau
-    L = _cholesky(M)
-    qf = _cho_solve(L, rhs)
-    if mode < 0:
-        return qf, np.zeros(2)
-    return constrained(L, Jf[mode], qf, dJf[mode])
 
 
 @jit
@@ -181,31 +108,6 @@ def locate(q, v, dt, tau, mode, tab, ground, k, g0, g1):
     return hi
 
 
-@jit
-def impact(q, v, leg, tab):
-    """Plastic impact of foot ``leg`` (Eq. 10): ``(v+, impulse)``, from
-    ``[M, -J^T; J, 0] [v+; Lambda] = [M v-; 0]``: the foot stops."""
-    M, _, _, _, _, _, _, Jf, _ = all_terms(q, v, tab)
-    L = _cholesky(M)
-    return constrained(L, Jf[leg], v.copy(), np.zeros(2))
-
-
-@jit
-def push(q, v, impulse, mode, tab):
-    """Velocity after a horizontal impulse ``impulse`` [N s] on the hip (the trunk's joint
-    point): ``M dv = e_x impulse``, with the stance foot held (its constraint's impulse
-    solved with it) in stance."""
-    M = all_terms(q, v, tab)[0]
-    L = _cholesky(M)
-    f = np.zeros(v.shape[0])
-    f[0] = impulse
-    qf = v + _cho_solve(L, f)
-    if mode < 0:
-        return qf
-    Jf = all_terms(q, v, tab)[7]
-    return constrained(L, Jf[mode], qf, np.zeros(2))[0]
-
-
 def _pin_all_terms(q, v, robot: PlanarBiped):
     return tuple(robot.terms(q, v))
 
@@ -228,16 +130,17 @@ def _pin_com_velocity(q, v, robot: PlanarBiped):
 
 
 def _python_twins() -> dict[str, types.FunctionType]:
-    """The functions above as plain Python, with the model read from Pinocchio.
+    """The functions above and :mod:`~runlab.biped.equations`' ``impact`` and ``push`` as
+    plain Python, with the model read from Pinocchio.
 
     Each twin is built from the compiled function's own code object, with the globals
     ``all_terms``, ``dynamics_terms``, ``feet`` and ``com_velocity`` bound to the Pinocchio
-    model and the functions of this module bound to their twins; the linear algebra stays
-    compiled.
+    model and the functions named here bound to their twins; the linear algebra stays
+    compiled. The twins share one namespace, of this module and of the equations.
     """
     names = ("accel", "rk4", "rk4_from", "events", "locate", "impact", "ground_height",
              "push")  # fmt: skip
-    env = dict(globals())
+    env = {**vars(equations), **globals()}
     env.update(all_terms=_pin_all_terms, dynamics_terms=_pin_dynamics_terms, feet=_pin_feet,
                com_velocity=_pin_com_velocity)  # fmt: skip
     for name in names:

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from runlab._jit import jit
-from runlab.biped.dynamics import impact, solve
+from runlab.biped.equations import impact, solve
 from runlab.biped.kernel import all_terms
 
 
