@@ -1,8 +1,10 @@
-"""The layers of DESIGN.md hold: no import cycles, nothing lower imports anything higher."""
+"""The layers of the README's Architecture hold: no import cycles, nothing lower imports
+anything higher, and controllers never import a loop or a plant."""
 
 from __future__ import annotations
 
 import ast
+from collections.abc import Callable
 from pathlib import Path
 
 import runlab
@@ -21,17 +23,32 @@ def _modules() -> dict[str, Path]:
 
 
 MODULES = _modules()
+TREES = {name: ast.parse(path.read_text()) for name, path in MODULES.items()}
 
 
-def _imports(name: str, path: Path) -> set[str]:
+def _lazy_exports(tree: ast.Module) -> dict[str, str]:
+    """A package's ``_EXPORTS`` (name -> submodule, :mod:`runlab._lazy`), empty if none."""
+    for node in tree.body:
+        if (isinstance(node, ast.Assign) and isinstance(node.value, ast.Dict)
+                and any(isinstance(t, ast.Name) and t.id == "_EXPORTS" for t in node.targets)):
+            return ast.literal_eval(node.value)
+    return {}
+
+
+EXPORTS = {name: _lazy_exports(tree) for name, tree in TREES.items()}
+
+
+def _imports(name: str, tree: ast.Module) -> set[str]:
     """runlab modules imported anywhere in the file (functions included)."""
     found = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            subs = [f"{node.module}.{a.name}" for a in node.names]
-            # ``from pkg import module`` depends on the module, ``from pkg import name`` on pkg.
+            # ``from pkg import name`` depends on the submodule that a lazy package loads for
+            # ``name``, else on the module ``pkg.name``, else on ``pkg``.
+            lazy = EXPORTS.get(node.module, {})
+            subs = [lazy.get(a.name, f"{node.module}.{a.name}") for a in node.names]
             names = [n if n in MODULES else node.module for n in subs]
         else:
             continue
@@ -39,20 +56,32 @@ def _imports(name: str, path: Path) -> set[str]:
     return found
 
 
-GRAPH = {name: _imports(name, path) for name, path in MODULES.items()}
+GRAPH = {name: _imports(name, tree) for name, tree in TREES.items()}
+
+
+def _path(start: str, goal: str) -> list[str] | None:
+    """The shortest import chain from ``start`` to ``goal``, or None."""
+    back: dict[str, str] = {}
+    todo = [start]
+    while todo:
+        nxt_todo = []
+        for m in todo:
+            for nxt in sorted(GRAPH[m]):
+                if nxt in back or nxt == start:
+                    continue
+                back[nxt] = m
+                if nxt == goal:
+                    chain = [goal]
+                    while chain[-1] != start:
+                        chain.append(back[chain[-1]])
+                    return chain[::-1]
+                nxt_todo.append(nxt)
+        todo = nxt_todo
+    return None
 
 
 def _reaches(start: str, goal: str) -> bool:
-    seen, todo = set(), [start]
-    while todo:
-        m = todo.pop()
-        for nxt in GRAPH[m]:
-            if nxt == goal:
-                return True
-            if nxt not in seen:
-                seen.add(nxt)
-                todo.append(nxt)
-    return False
+    return _path(start, goal) is not None
 
 
 def test_no_import_cycles():
@@ -84,9 +113,78 @@ def test_lower_layers_never_import_higher_ones():
     assert not bad, bad
 
 
-def test_controllers_do_not_import_simulators():
-    for ctrl, sims in (("runlab.biped.controller", ("runlab.biped.simulate", "runlab.biped.run")),
-                       ("runlab.biped.planners", ("runlab.biped.simulate", "runlab.biped.run")),
-                       ("runlab.bid.controller", ("runlab.bid.simulate",))):  # fmt: skip
-        for sim in sims:
-            assert not _reaches(ctrl, sim), (ctrl, sim)
+# Controllers, loops and plants are found by what their modules define, not from a list, so a
+# new controller is checked without anyone remembering to add it. The method names are those
+# of runlab.hybrid.protocols, whose Protocol classes only declare them and are skipped.
+
+
+def _classes(tree: ast.Module) -> list[set[str]]:
+    """The plain method names of each concrete top-level class (no properties)."""
+    out = []
+    for node in tree.body:
+        if not isinstance(node, ast.ClassDef):
+            continue
+        if any(ast.unparse(b).split(".")[-1] == "Protocol" for b in node.bases):
+            continue
+        out.append({f.name for f in node.body if isinstance(f, ast.FunctionDef)
+                    and not any("property" in ast.unparse(d) for d in f.decorator_list)})
+    return out
+
+
+def _functions(tree: ast.Module) -> list[ast.FunctionDef]:
+    return [n for n in tree.body if isinstance(n, ast.FunctionDef)]
+
+
+def _is_controller(tree: ast.Module) -> bool:
+    """Defines a class that decides commands (``Controller.control``; the SLIP embedding's
+    ``decide``) or plans the strides a controller follows (``StepPlanner.plan``)."""
+    return any(m & {"control", "decide", "plan"} for m in _classes(tree))
+
+
+def _is_loop(tree: ast.Module) -> bool:
+    """Defines a ``simulate*`` or ``run*`` function that closes a loop: it takes the
+    controller, a time span (``t_end``, ``duration``) or the stride targets to run through."""
+    for f in _functions(tree):
+        args = {a.arg for a in [*f.args.args, *f.args.kwonlyargs]}
+        if f.name.startswith(("simulate", "run")) and args & {"controller", "t_end", "duration",
+                                                              "targets"}:
+            return True
+    return False
+
+
+def _is_plant(tree: ast.Module) -> bool:
+    """Defines a plant: a class that integrates (``Plant.rk4``) or is stepped tick by tick
+    (``SampledPlant.set_state`` and ``step``), or a compiled integrator step (``*rk4*``)."""
+    return (any("rk4" in m or {"set_state", "step"} <= m for m in _classes(tree))
+            or any("rk4" in f.name for f in _functions(tree)))
+
+
+def _found(rule: Callable[[ast.Module], bool]) -> list[str]:
+    return sorted(name for name, tree in TREES.items() if rule(tree))
+
+
+CONTROLLERS, LOOPS, PLANTS = _found(_is_controller), _found(_is_loop), _found(_is_plant)
+
+
+def test_the_rules_find_the_known_controllers_loops_and_plants():
+    # A rule that silently found nothing would make the next test pass vacuously.
+    print("controllers:", *CONTROLLERS, "\nloops:", *LOOPS, "\nplants:", *PLANTS)
+    known = {
+        "controllers": ({"runlab.biped.controller", "runlab.biped.planners",
+                         "runlab.biped.tslip_vppc", "runlab.bid.controller",
+                         "runlab.bid.world_controller"}, CONTROLLERS),
+        "loops": ({"runlab.biped.simulate", "runlab.biped.compiled_loop", "runlab.biped.run",
+                   "runlab.biped.mujoco_plant", "runlab.bid.simulate", "runlab.bid.world",
+                   "runlab.slip.closed_loop"}, LOOPS),
+        "plants": ({"runlab.biped.dynamics", "runlab.biped.mujoco_plant", "runlab.bid.plant"},
+                   PLANTS),
+    }  # fmt: skip
+    for kind, (expected, found) in known.items():
+        assert expected <= set(found), (kind, sorted(expected - set(found)))
+    assert not set(CONTROLLERS) & (set(LOOPS) | set(PLANTS))
+
+
+def test_controllers_never_import_loops_or_plants():
+    bad = [" -> ".join(chain) for ctrl in CONTROLLERS for other in sorted({*LOOPS, *PLANTS})
+           if (chain := _path(ctrl, other))]
+    assert not bad, "\n".join(bad)
