@@ -39,7 +39,6 @@ from runlab.biped import kernel, sensing, task_law
 from runlab.biped.coordinates import LEG_JOINTS, TH, Y
 from runlab.biped.dynamics import (
     FLIGHT,
-    _pin_all_terms,
     _pin_com,
     _pin_com_velocity,
     _pin_feet,
@@ -51,6 +50,7 @@ from runlab.biped.dynamics import (
     rk4_from,
     solve,
 )  # fmt: skip
+from runlab.biped.equations import pin_all_terms as _pin_all_terms
 from runlab.biped.kernel import all_terms
 from runlab.biped.program import P_APEX_PENDING, P_KIND, P_PLAN_T0
 from runlab.biped.result import BipedResult, checked_torque, finish, new_result, start_state

@@ -52,8 +52,9 @@ from runlab.biped import kernel, task_law
 from runlab.biped import program as layout
 from runlab.biped.actuators import NO_LIMITS, ActuatorParams
 from runlab.biped.controller_params import ControllerParams
-from runlab.biped.dynamics import FLIGHT, Backend, _pin_all_terms
+from runlab.biped.equations import FLIGHT, pin_all_terms
 from runlab.biped.model import TH, PlanarBiped
+from runlab.biped.options import Backend
 from runlab.biped.planners import MeasuredState, SlipStride, ballistic
 from runlab.biped.program import REF_FLIGHT, REF_STANCE
 from runlab.biped.trajectories import Blend, Quintic, SwingPath
@@ -83,7 +84,7 @@ class SlipEmbeddingController:
     params
         Gains and shaping.
     dynamics
-        Where the model terms come from (:class:`~runlab.biped.dynamics.Backend`); the two
+        Where the model terms come from (:class:`~runlab.biped.options.Backend`); the two
         agree to rounding.
     actuators
         The joints' torque limits the controller plans within (:mod:`runlab.biped.priority`:
@@ -102,7 +103,7 @@ class SlipEmbeddingController:
         # The model terms the law reads, as kernel.all_terms' tuple, from either backend.
         self._tab = kernel.tables(robot.params)
         self._model = self._tab if self.backend is Backend.COMPILED else robot
-        self._terms = kernel.all_terms if self.backend is Backend.COMPILED else _pin_all_terms
+        self._terms = kernel.all_terms if self.backend is Backend.COMPILED else pin_all_terms
         self.robot = robot
         self.planner = planner
         self.p = params or ControllerParams()

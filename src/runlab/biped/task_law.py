@@ -37,7 +37,7 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.biped.coordinates import NQ
-from runlab.biped.dynamics import FLIGHT
+from runlab.biped.equations import FLIGHT
 from runlab.biped.landing import landing_guard
 from runlab.biped.osc import osc_affine
 from runlab.biped.priority import limited_solve
