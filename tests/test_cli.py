@@ -102,6 +102,7 @@ def test_biped_run_control_and_actuator_keys(tmp_path, capsys):
     assert rc == 0
     s = json.loads(capsys.readouterr().out)
     assert s["control"] == "ideal" and s["plant"] == "runlab"
+    assert s["engine"] == "compiled" and "law compiled" in s["engine_reason"]
     assert s["torque_limit_Nm"] == [1500.0] * 4
     assert len(s["peak_torque_Nm"]) == 4 and max(s["peak_torque_Nm"]) <= 1500.0
     assert 0.0 < s["saturated_fraction"] < 1.0

@@ -41,7 +41,7 @@ BACKENDS = tuple(b.value for b in Backend)
 #: The physics engines of the plant.
 PLANTS = ("runlab", "mujoco")
 
-#: The two loops of :func:`runlab.biped.simulate.simulate`.
+#: The two paths of the loop (:mod:`runlab.biped.compiled_loop`): compiled, or its Python twin.
 ENGINES = ("compiled", "python")
 
 
@@ -84,8 +84,7 @@ class SimOptions:
         told). Default: flat (a step of height 0).
     sensor_delay : int
         The controller sees the state measured this many ticks earlier [ticks] (contact,
-        the mode, it sees at once, as from a foot switch). Delay or noise runs the Python
-        loop.
+        the mode, it sees at once, as from a foot switch; :mod:`runlab.biped.sensing`).
     encoder_noise, encoder_rate_noise : float
         Standard deviations of the Gaussian noise on the four joint angles [rad] and rates
         [rad/s] the controller sees.
@@ -97,7 +96,7 @@ class SimOptions:
     push_time, push_impulse : float
         A horizontal push on the hip (the trunk's joint point) at the first tick at or
         after ``push_time`` [s], as an impulse [N s] (a pulse far shorter than a tick; the
-        stance foot is held through it). 0 (default): no push. A push runs the Python loop.
+        stance foot is held through it). 0 (default): no push.
     plant : str
         ``"runlab"`` (default): runlab's rigid-contact hybrid model; ``"mujoco"``: the same
         robot in MuJoCo (:mod:`runlab.biped.mujoco_plant`: soft contact with friction, a
@@ -105,11 +104,11 @@ class SimOptions:
     mujoco : MujocoParams
         MuJoCo's time step and contact settings (``plant="mujoco"``).
     engine : str
-        ``"compiled"`` (default): runlab's controller, plant and events run in one compiled
-        loop between the controller's decisions (:mod:`runlab.biped.compiled_loop`), when
-        the controller is runlab's task-space controller and ``dynamics="compiled"``;
-        ``"python"``: the readable Python loop (any controller). Both give the same
-        numbers (tested).
+        ``"compiled"`` (default): the loop (:mod:`runlab.biped.compiled_loop`) runs
+        compiled, with runlab's task-space controller's law in it
+        (:mod:`runlab.biped.task_law`); ``"python"``: the same functions uncompiled, the
+        readable reference path. Both give the same numbers (tested); the result's
+        ``engine`` and ``engine_reason`` say which path ran and why.
     """
 
     dt: float = param(1e-3, unit="s", lo=1e-5, hi=0.05)

@@ -196,6 +196,8 @@ def summarize(cfg: BipedRunConfig, r: BipedRun, wall: float) -> dict:
         "max_constraint_drift_m": res.max_constraint_drift,
         "control": cfg.sim.control,
         "plant": cfg.sim.plant,
+        "engine": res.engine,
+        "engine_reason": res.engine_reason,
         "max_penetration_m": res.max_penetration,
         "max_loop_error_m": res.max_loop_error,
         **actuation(res.tau, res.v, cfg.sim.actuators),
