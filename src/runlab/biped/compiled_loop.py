@@ -30,7 +30,7 @@ import math
 import time
 import types
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -52,90 +52,122 @@ from runlab.biped.dynamics import (
 )  # fmt: skip
 from runlab.biped.equations import pin_all_terms as _pin_all_terms
 from runlab.biped.kernel import all_terms
-from runlab.biped.program import P_APEX_PENDING, P_KIND, P_PLAN_T0
+from runlab.biped.program import PROG, SLOT
 from runlab.biped.result import BipedResult, checked_torque, finish, new_result, start_state
 from runlab.biped.saturation import saturate
 from runlab.biped.sensing import Sensing
 from runlab.errors import StepFailure
 from runlab.hybrid.failure import Failure
+from runlab.layout import codes, layout
 from runlab.units import deg
 
-# Loop state S.
-S_T = 0
-S_TICK_END = 1
-S_H_SUB = 2
-S_MODE = 3
-S_N = 4
-S_NC = 5
-S_ANCHOR = 6  # 2
-S_HAS_ANCHOR = 8
-S_DRIFT = 9
-S_STOP = 10  # stop at the end of this tick
-S_PUSH = 11  # a push is still to come
-S_GIVEN = 12  # Python put the control call's torque in tau (and its reference in ref)
-S_SIZE = 13
+#: The loop's state ``S``, shared by the compiled loop and Python.
+STATE = layout(
+    "LoopState",
+    t=1,  # [s]
+    tick_end=1,  # [s] the end of the current tick
+    h_sub=1,  # [s] its RK4 step
+    mode=1,  # -1 flight, else the stance leg
+    n=1,  # ticks recorded
+    calls=1,  # control calls recorded
+    anchor=2,  # [m] the stance foot at its touchdown
+    has_anchor=1,
+    drift=1,  # [m] the stance foot's largest drift from its anchor
+    stop=1,  # stop at the end of this tick
+    push=1,  # a push is still to come
+    given=1,  # Python put the control call's torque in tau (and its reference in ref)
+)
 
-# Layout of the run's settings ``cfg``.
-C_MAX_PITCH = 0
-C_MIN_HIP = 1
-C_LEG_MARGIN = 2
-C_FRICTION = 3
-C_WEIGHT = 4  # [N]
-C_ACT = 5  # 4: the plant's actuators, ActuatorParams.as_array()
-C_GROUND = 9  # 2: the ground step, SimOptions.ground
-C_LAW = 11  # 1: the loop runs the controller's law; 0: Python's control at each call
-C_SAME_TERMS = 12  # 1: the controller's model terms are the plant's (exact sensing, same model)
-C_EXACT = 13  # 1: the controller sees the true state
-C_DELAY = 14  # [ticks]
-C_PUSH_TIME = 15  # [s]
-C_SUBSTEPS = 16
-C_DT = 17  # [s]
-C_UPDATE_ON_EVENT = 18
-C_SIZE = 19
+#: The run's settings ``cfg``.
+CFG = layout(
+    "LoopSettings",
+    max_pitch=1,  # [rad]
+    min_hip=1,  # [m]
+    leg_margin=1,  # [rad]
+    friction=1,
+    weight=1,  # [N]
+    act=4,  # the plant's actuators, ActuatorParams.as_array()
+    ground=2,  # the ground step, SimOptions.ground
+    law=1,  # 1: the loop runs the controller's law; 0: Python's control at each call
+    same_terms=1,  # 1: the controller's model terms are the plant's (exact sensing, same model)
+    exact=1,  # 1: the controller sees the true state
+    delay=1,  # [ticks]
+    push_time=1,  # [s]
+    substeps=1,
+    dt=1,  # [s]
+    update_on_event=1,
+)
 
-# The stages of a tick, where _segment starts (Python resumes at AT_TICK, CONTROL_AT_TICK
-# after a decision or a torque of its own, AFTER_UNLOAD, AFTER_EVENT or SUBSTEPS).
-AT_TICK = 0  # a new tick
-CONTROL_AT_TICK = 1  # the tick's state is recorded, its control call is next
-UNLOAD_CHECK = 2  # the torque is known; in stance, the check that it keeps the foot loaded
-AFTER_UNLOAD = 3  # Python handled the liftoff at the tick boundary; a flight control call
-HOLD = 4  # the torque is held for the tick
-AFTER_EVENT = 5  # Python handled a contact event inside the tick; the torque is recomputed
-SUBSTEPS = 6  # the integration of the tick goes on
+#: The stages of a tick, where :func:`_segment` starts: ``at_tick`` a new tick;
+#: ``control_at_tick`` its state is recorded, its control call is next; ``unload_check`` the
+#: torque is known, in stance the check that it keeps the foot loaded; ``after_unload``
+#: Python handled the liftoff at the tick boundary, a flight control call is next; ``hold``
+#: the torque is held for the tick; ``after_event`` Python handled a contact event inside the
+#: tick, the torque is recomputed; ``substeps`` the integration of the tick goes on.
+STAGE = codes("Stage", "at_tick", "control_at_tick", "unload_check", "after_unload", "hold",
+              "after_event", "substeps")  # fmt: skip
 #: Where Python resumes after control point 1, 2 or 3.
-RESUME = (CONTROL_AT_TICK, AFTER_UNLOAD, AFTER_EVENT)
-# What it returned for.
-DONE = 0
-STOPPED = 1
-FAILED = 2
-NEED_CONTROL = 3  # info[1]: which control point (1, 2, 3): the controller decides first
-EVENT = 4  # info[1]: 0 touchdown, 1 liftoff, 2 apex, 3 the liftoff at a tick boundary, 4 push
-NEED_TORQUE = 5  # info[1]: which control point: Python's control call gives the torque
-# Failures (info[1]) and their values (info[2:]).
-F_TORQUE = 0
-F_STATE = 1
-F_STRIKE = 2
-F_PITCH = 3
-F_HIP = 4
-F_FOOT = 5
-F_LEG = 6
-F_FRICTION = 7
+RESUME = (STAGE.control_at_tick, STAGE.after_unload, STAGE.after_event)
+#: What :func:`_segment` returned for (``info[0]``): ``need_control`` (``info[1]``: the
+#: control point) the controller decides first; ``event`` (``info[1]``: :data:`EVENT`);
+#: ``need_torque`` (``info[1]``: the control point) Python's control call gives the torque.
+RETURN = codes("Return", "done", "stopped", "failed", "need_control", "event", "need_torque")
+#: The events (``info[1]``): ``unload`` is the liftoff at a tick boundary.
+EVENT = codes("Event", "touchdown", "liftoff", "apex", "unload", "push")
+#: The failures (``info[1]``), their values in ``info[2:]``.
+FAIL = codes("Failure", "torque", "state", "strike", "pitch", "hip", "foot", "leg", "friction")
+
+
+class Models(NamedTuple):
+    """The models the loop reads: the plant's, the controller's (its law's terms) and the
+    controller's compiled tables (its landing guard); tables of
+    :func:`runlab.biped.kernel.tables`, or a :class:`~runlab.biped.model.PlanarBiped` in the
+    Pinocchio twin."""
+
+    plant: Any
+    control: Any
+    landing: Any
+
+
+class Sense(NamedTuple):
+    """The sensing's arrays (:class:`runlab.biped.sensing.Sensing`)."""
+
+    sd: np.ndarray  # (14,) standard deviations of q's and v's noise
+    noise: np.ndarray  # (rows, 14) the stream of standard normals
+    st: np.ndarray  # the stream's state
+    samples: np.ndarray  # (ticks, 14) the samples taken at ticks
+
+
+class Records(NamedTuple):
+    """The arrays the loop fills: per tick (``t``, ``q``, ``v``, ``tau``, ``force``,
+    ``mode``: the result's own) and per control call (``call_*``)."""
+
+    t: np.ndarray  # (n, 1)
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    force: np.ndarray
+    mode: np.ndarray  # (n, 1), as floats
+    call_t: np.ndarray  # (calls, 1)
+    call_mode: np.ndarray  # (calls, 1)
+    call_com: np.ndarray  # (calls, 2)
+    call_ref: np.ndarray  # (calls, 2)
 
 
 @jit
-def _record_call(P, kind, sa, ta, t_apex, t, mode, com, ref, rec, S):
+def _record_call(prog, t, mode, com, ref, rec, S):
     """Record a control call: time, mode, the plant's COM and the controller's COM
     reference ``ref`` (the law's base path when it is the one the mode asks for)."""
-    CT, CM, CC, CR = rec[5], rec[6], rec[7], rec[8]
-    nc = int(S[S_NC])
+    CT, CM, CC, CR = rec.call_t, rec.call_mode, rec.call_com, rec.call_ref
+    nc = int(S[STATE.calls])
     CT[nc, 0] = t
     CM[nc, 0] = mode
     CC[nc, :2] = com
-    if S[S_GIVEN] != 0.0 or (mode != FLIGHT) == (P[P_KIND] != 0):
+    if S[STATE.given] != 0.0 or (mode != FLIGHT) == (prog.P[PROG.kind] != 0):
         CR[nc, :2] = ref
     else:
-        CR[nc, :2] = task_law.reference(P, kind, sa, ta, t_apex, t, mode)
-    S[S_NC] = nc + 1
+        CR[nc, :2] = task_law.reference(prog, t, mode)
+    S[STATE.calls] = nc + 1
 
 
 @jit
@@ -150,42 +182,41 @@ def _pin_plant_com(terms, q, v, robot):
 
 
 @jit
-def _controller_state(q, v, cfg, st, samples):
+def _controller_state(q, v, cfg, sense):
     """What the controller sees now (:func:`runlab.biped.sensing.seen`)."""
-    if cfg[C_EXACT] != 0.0:
+    if cfg[CFG.exact] != 0.0:
         return q, v
-    return sensing.seen(int(cfg[C_DELAY]), st, samples)
+    return sensing.seen(int(cfg[CFG.delay]), sense.st, sense.samples)
 
 
 @jit
-def _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab, ctab, ltab,
-                   terms, tau, ref, rec, S, info, cfg, st, samples):  # fmt: skip
+def _control_point(which, prog, models, t, q, v, mode, terms, tau, ref, rec, S, info, cfg,
+                   sense):  # fmt: skip
     """A control call at the loop's control point ``which`` (1-3): 0 when the torque is in
     ``tau`` (clipped to the plant's actuators) and recorded; 1 when Python must act first
     (``info``: a decision, or a torque of its own); 2 on a failure."""
-    if cfg[C_LAW] == 0.0:
-        if S[S_GIVEN] == 0.0:
-            info[0], info[1] = NEED_TORQUE, which
+    if cfg[CFG.law] == 0.0:
+        if S[STATE.given] == 0.0:
+            info[0], info[1] = RETURN.need_torque, which
             return 1
         tq = tau.copy()
         base = ref
     else:
-        if mode == FLIGHT and P[P_APEX_PENDING] != 0.0 and t >= P[P_PLAN_T0]:
-            info[0], info[1] = NEED_CONTROL, which  # the apex update is due
+        if mode == FLIGHT and prog.P[PROG.apex_pending] != 0.0 and t >= prog.P[PROG.plan_t0]:
+            info[0], info[1] = RETURN.need_control, which  # the apex update is due
             return 1
-        qs, vs = _controller_state(q, v, cfg, st, samples)
-        tc = terms if cfg[C_SAME_TERMS] != 0.0 else all_terms(qs, vs, ctab)
-        tq, base = task_law.torque(P, Qc, Qt, kind, sa, ta, t_apex, t, qs, vs, mode, tc, ltab)
+        qs, vs = _controller_state(q, v, cfg, sense)
+        tc = terms if cfg[CFG.same_terms] != 0.0 else all_terms(qs, vs, models.control)
+        tq, base = task_law.torque(prog, t, qs, vs, mode, tc, models.landing)
         if not math.isfinite(tq[0] + tq[1] + tq[2] + tq[3]):
-            info[0], info[1], info[2] = FAILED, F_TORQUE, t
+            info[0], info[1], info[2] = RETURN.failed, FAIL.torque, t
             for i in range(4):
                 info[3 + i] = tq[i]
             return 2
-    saturate(tq, v, cfg[C_ACT:C_ACT + 4])
+    saturate(tq, v, cfg[CFG.act:CFG.act + 4])
     tau[:] = tq
-    _record_call(P, kind, sa, ta, t_apex, t, mode, _plant_com(terms, q, v, tab), base, rec,
-                 S)  # fmt: skip
-    S[S_GIVEN] = 0.0
+    _record_call(prog, t, mode, _plant_com(terms, q, v, models.plant), base, rec, S)
+    S[STATE.given] = 0.0
     return 0
 
 
@@ -209,8 +240,7 @@ def _flight_events(f, q, v, tab, ground):
 
 
 @jit
-def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S, rec, info,
-             at, t_end, cfg, sd, noise, st, samples):  # fmt: skip
+def _segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense):
     """Run the loop from the resume point ``at`` until Python must act; see the module.
 
     The model terms and the acceleration at the current state are kept while the state and
@@ -218,75 +248,75 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S
     stage at a tick's start share one evaluation, and the end of a stance step gives the
     next tick's (the same functions on the same inputs: the same numbers).
     """
-    T, Q, V, TAU, F = rec[0], rec[1], rec[2], rec[3], rec[4]
-    max_pitch, min_hip, leg_margin = cfg[C_MAX_PITCH], cfg[C_MIN_HIP], cfg[C_LEG_MARGIN]
-    friction, weight = cfg[C_FRICTION], cfg[C_WEIGHT]
-    ground = cfg[C_GROUND:C_GROUND + 2]
-    dt, substeps = cfg[C_DT], cfg[C_SUBSTEPS]
-    t = S[S_T]
-    mode = int(S[S_MODE])
-    n = int(S[S_N])
+    T, Q, V, TAU, F = rec.t, rec.q, rec.v, rec.tau, rec.force
+    max_pitch, min_hip, leg_margin = cfg[CFG.max_pitch], cfg[CFG.min_hip], cfg[CFG.leg_margin]
+    friction, weight = cfg[CFG.friction], cfg[CFG.weight]
+    ground = cfg[CFG.ground:CFG.ground + 2]
+    dt, substeps = cfg[CFG.dt], cfg[CFG.substeps]
+    tab = models.plant
+    t = S[STATE.t]
+    mode = int(S[STATE.mode])
+    n = int(S[STATE.n])
     terms = all_terms(q, v, tab)  # at (q, v)
     f_c = kernel.feet(q, tab)  # at q
     g_fl = _flight_events(f_c, q, v, tab, ground)  # flight events at (q, v)
     a_c, lam_c = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])  # at (q, v, tau)
     acc_ok = False
     while True:
-        if at == AT_TICK:
+        if at == STAGE.at_tick:
             if not t < t_end - 1e-12:
-                info[0] = DONE
+                info[0] = RETURN.done
                 break
-            if S[S_PUSH] != 0.0 and t >= cfg[C_PUSH_TIME] - 1e-12:
-                S[S_T], S[S_MODE], S[S_N] = t, mode, n
-                info[0], info[1], info[2], info[3] = EVENT, 4, t, mode
+            if S[STATE.push] != 0.0 and t >= cfg[CFG.push_time] - 1e-12:
+                S[STATE.t], S[STATE.mode], S[STATE.n] = t, mode, n
+                info[0], info[1], info[2], info[3] = RETURN.event, EVENT.push, t, mode
                 return
             T[n, 0] = t
             Q[n] = q
             V[n] = v
-            rec[9][n, 0] = mode
-            if cfg[C_EXACT] == 0.0:
-                sensing.sample_tick(q, v, sd, noise, st, samples)
-            at = CONTROL_AT_TICK
-        if at == CONTROL_AT_TICK or at == AFTER_UNLOAD:  # (after the unload: MODE[n] = FLIGHT)
-            which = 1 if at == CONTROL_AT_TICK else 2
-            got = _control_point(which, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab,
-                                 ctab, ltab, terms, tau, ref, rec, S, info, cfg, st,
-                                 samples)  # fmt: skip
+            rec.mode[n, 0] = mode
+            if cfg[CFG.exact] == 0.0:
+                sensing.sample_tick(q, v, sense.sd, sense.noise, sense.st, sense.samples)
+            at = STAGE.control_at_tick
+        # (after the unload, the tick's mode is recorded as flight)
+        if at == STAGE.control_at_tick or at == STAGE.after_unload:
+            which = 1 if at == STAGE.control_at_tick else 2
+            got = _control_point(which, prog, models, t, q, v, mode, terms, tau, ref, rec, S,
+                                 info, cfg, sense)  # fmt: skip
             if got != 0:
-                S[S_T], S[S_MODE], S[S_N] = t, mode, n
+                S[STATE.t], S[STATE.mode], S[STATE.n] = t, mode, n
                 return
             acc_ok = False
-            at = UNLOAD_CHECK if which == 1 else HOLD
-        if at == UNLOAD_CHECK:
+            at = STAGE.unload_check if which == 1 else STAGE.hold
+        if at == STAGE.unload_check:
             if mode != FLIGHT:
                 a_c, lam_c = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])
                 acc_ok = True
                 if lam_c[1] <= 0.0:
-                    S[S_T], S[S_MODE], S[S_N] = t, mode, n
-                    info[0], info[1], info[2], info[3] = EVENT, 3, t, mode
+                    S[STATE.t], S[STATE.mode], S[STATE.n] = t, mode, n
+                    info[0], info[1], info[2], info[3] = RETURN.event, EVENT.unload, t, mode
                     return
                 F[n] = lam_c
-            at = HOLD
-        if at == HOLD:
+            at = STAGE.hold
+        if at == STAGE.hold:
             TAU[n] = tau
             n += 1
             t_tick_end = min(t + dt, t_end)
-            S[S_TICK_END] = t_tick_end
-            S[S_H_SUB] = (t_tick_end - t) / substeps
-            at = SUBSTEPS
-        elif at == AFTER_EVENT:
-            if cfg[C_UPDATE_ON_EVENT] != 0.0:
-                got = _control_point(3, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab,
-                                     ctab, ltab, terms, tau, ref, rec, S, info, cfg, st,
-                                     samples)  # fmt: skip
+            S[STATE.tick_end] = t_tick_end
+            S[STATE.h_sub] = (t_tick_end - t) / substeps
+            at = STAGE.substeps
+        elif at == STAGE.after_event:
+            if cfg[CFG.update_on_event] != 0.0:
+                got = _control_point(3, prog, models, t, q, v, mode, terms, tau, ref, rec, S,
+                                     info, cfg, sense)  # fmt: skip
                 if got != 0:
-                    S[S_T], S[S_MODE], S[S_N] = t, mode, n
+                    S[STATE.t], S[STATE.mode], S[STATE.n] = t, mode, n
                     return
                 acc_ok = False
-            at = SUBSTEPS
+            at = STAGE.substeps
         # ------------------------------------------------ substeps of the tick
-        t_tick_end = S[S_TICK_END]
-        h_sub = S[S_H_SUB]
+        t_tick_end = S[STATE.tick_end]
+        h_sub = S[STATE.h_sub]
         failed = False
         while t < t_tick_end - 1e-13:
             h = min(h_sub, t_tick_end - t)
@@ -296,7 +326,7 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S
             g0 = g_fl if mode == FLIGHT else _stance_events(f_c, lam_c, mode, ground)
             q1, v1 = rk4_from(q, v, h, tau, mode, tab, a_c)
             if not math.isfinite(q1.sum() + v1.sum()):
-                info[0], info[1], info[2] = FAILED, F_STATE, t
+                info[0], info[1], info[2] = RETURN.failed, FAIL.state, t
                 failed = True
                 break
             f1 = kernel.feet(q1, tab)
@@ -330,47 +360,47 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S
             q[:] = q2
             v[:] = v2
             t += he
-            S[S_T], S[S_N] = t, n
+            S[STATE.t], S[STATE.n] = t, n
             if mode == FLIGHT and k < 2:  # touchdown of foot k
                 v[:] = impact(q, v, k, tab)[0]
                 mode = k
-                S[S_MODE] = mode
+                S[STATE.mode] = mode
                 fe = kernel.feet(q, tab)
-                S[S_ANCHOR], S[S_ANCHOR + 1], S[S_HAS_ANCHOR] = fe[k, 0], fe[k, 1], 1.0
-                info[0], info[1], info[2], info[3] = EVENT, 0, t, k
+                S[STATE.anchor], S[STATE.anchor + 1], S[STATE.has_anchor] = fe[k, 0], fe[k, 1], 1.0
+                info[0], info[1], info[2], info[3] = RETURN.event, EVENT.touchdown, t, k
                 return
             if mode != FLIGHT and k == 0:  # liftoff
-                info[0], info[1], info[2], info[3] = EVENT, 1, t, mode
-                S[S_MODE], S[S_HAS_ANCHOR] = FLIGHT, 0.0
+                info[0], info[1], info[2], info[3] = RETURN.event, EVENT.liftoff, t, mode
+                S[STATE.mode], S[STATE.has_anchor] = FLIGHT, 0.0
                 return
             if mode == FLIGHT and k == 2:  # apex
-                S[S_MODE] = mode
-                info[0], info[1], info[2], info[3] = EVENT, 2, t, -1
+                S[STATE.mode] = mode
+                info[0], info[1], info[2], info[3] = RETURN.event, EVENT.apex, t, -1
                 return
-            info[0], info[1], info[2], info[3] = FAILED, F_STRIKE, t, 1 - mode
+            info[0], info[1], info[2], info[3] = RETURN.failed, FAIL.strike, t, 1 - mode
             failed = True
             break
         if failed:
             break
         # ------------------------------------------------ end of the tick
         fe = f_c
-        if S[S_HAS_ANCHOR] != 0.0:
-            dx = fe[mode, 0] - S[S_ANCHOR]
-            dy = fe[mode, 1] - S[S_ANCHOR + 1]
-            S[S_DRIFT] = max(S[S_DRIFT], math.sqrt(dx * dx + dy * dy))
+        if S[STATE.has_anchor] != 0.0:
+            dx = fe[mode, 0] - S[STATE.anchor]
+            dy = fe[mode, 1] - S[STATE.anchor + 1]
+            S[STATE.drift] = max(S[STATE.drift], math.sqrt(dx * dx + dy * dy))
         info[2] = t
         if abs(q[TH]) > max_pitch:
-            info[0], info[1], info[3] = FAILED, F_PITCH, abs(q[TH])
+            info[0], info[1], info[3] = RETURN.failed, FAIL.pitch, abs(q[TH])
             break
         if q[Y] < min_hip:
-            info[0], info[1], info[3] = FAILED, F_HIP, q[Y]
+            info[0], info[1], info[3] = RETURN.failed, FAIL.hip, q[Y]
             break
         bad_foot = False
         for leg in range(2):
             if leg != mode and fe[leg, 1] - ground_height(fe[leg, 0], ground) < -1e-6:
                 bad_foot = True
         if bad_foot:
-            info[0], info[1] = FAILED, F_FOOT
+            info[0], info[1] = RETURN.failed, FAIL.foot
             break
         bad_leg = -1
         for leg in range(2):
@@ -380,20 +410,20 @@ def _segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S
                 info[4] = d
                 break
         if bad_leg >= 0:
-            info[0], info[1], info[3] = FAILED, F_LEG, bad_leg
+            info[0], info[1], info[3] = RETURN.failed, FAIL.leg, bad_leg
             break
         if mode != FLIGHT:
             if not acc_ok:
                 a_c, lam_c = solve(terms[0], terms[1], tau, mode, terms[7], terms[8])
                 acc_ok = True
             if lam_c[1] > 0.01 * weight and abs(lam_c[0]) > friction * lam_c[1]:
-                info[0], info[1], info[3] = FAILED, F_FRICTION, abs(lam_c[0]) / lam_c[1]
+                info[0], info[1], info[3] = RETURN.failed, FAIL.friction, abs(lam_c[0]) / lam_c[1]
                 break
-        if S[S_STOP] != 0.0:
-            info[0] = STOPPED
+        if S[STATE.stop] != 0.0:
+            info[0] = RETURN.stopped
             break
-        at = AT_TICK
-    S[S_T], S[S_MODE], S[S_N] = t, mode, n
+        at = STAGE.at_tick
+    S[STATE.t], S[STATE.mode], S[STATE.n] = t, mode, n
 
 
 _LOOP_NAMES = ("_record_call", "_controller_state", "_control_point", "_stance_events",
@@ -428,20 +458,20 @@ _EVENT_NAMES = ("touchdown", "liftoff", "apex", "liftoff")
 
 
 def _failure_message(code: int, info: np.ndarray, opt) -> tuple[str, str]:
-    if code == F_TORQUE:
+    if code == FAIL.torque:
         return "non_finite_state", f"controller returned torques {info[3:7]}"
-    if code == F_STATE:
+    if code == FAIL.state:
         return "non_finite_state", "the state became non-finite"
-    if code == F_STRIKE:
+    if code == FAIL.strike:
         return "swing_strike", f"swing foot {int(info[3])} hit the ground in stance"
-    if code == F_PITCH:
+    if code == FAIL.pitch:
         return "pitch_limit", (f"|pitch| = {deg(info[3]):.1f} deg > "
                                f"{deg(opt.max_pitch):.0f} deg")  # fmt: skip
-    if code == F_HIP:
+    if code == FAIL.hip:
         return "hip_too_low", f"hip height {info[3]:.3f} m < {opt.min_hip_height} m"
-    if code == F_FOOT:
+    if code == FAIL.foot:
         return "foot_below_ground", "a free foot is below the ground"
-    if code == F_LEG:
+    if code == FAIL.leg:
         d = info[4]
         return "leg_singular", (f"leg {int(info[3])} {'extended' if d < 1 else 'folded'} "
                                 f"(a - b = {d:.3f} rad)")  # fmt: skip
@@ -489,29 +519,28 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
     T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
     n_max = T.shape[0]
     ncall = 2 * n_max + 16
-    rec = (T.reshape(-1, 1), Q, V, TAU, F, np.zeros((ncall, 1)), np.zeros((ncall, 1)),
-           np.zeros((ncall, 2)), np.zeros((ncall, 2)), np.zeros((n_max, 1)))  # fmt: skip
+    rec = Records(T.reshape(-1, 1), Q, V, TAU, F, np.zeros((n_max, 1)), np.zeros((ncall, 1)),
+                  np.zeros((ncall, 1)), np.zeros((ncall, 2)), np.zeros((ncall, 2)))  # fmt: skip
     tab = robot if pinocchio else kernel.tables(robot.params)
-    if law:
-        ctab = controller._model
-        ltab = controller._tab
+    if law:  # the controller's own model: its terms, and its tables for the landing guard
+        models = Models(tab, controller._model, controller._tab)
     else:
-        ctab, ltab = tab, kernel.tables(robot.params)
+        models = Models(tab, tab, kernel.tables(robot.params))
     same_model = law and controller.robot.params == robot.params
     sensors = Sensing(opt, n_max)
-    cfg = np.zeros(C_SIZE)
-    cfg[C_MAX_PITCH], cfg[C_MIN_HIP], cfg[C_LEG_MARGIN] = (opt.max_pitch, opt.min_hip_height,
+    cfg = np.zeros(CFG.size)
+    cfg[CFG.max_pitch], cfg[CFG.min_hip], cfg[CFG.leg_margin] = (opt.max_pitch, opt.min_hip_height,
                                                            opt.leg_margin)  # fmt: skip
-    cfg[C_FRICTION], cfg[C_WEIGHT] = opt.friction, robot.total_mass * robot.params.gravity
-    cfg[C_ACT:C_ACT + 4] = opt.actuators.as_array()
-    cfg[C_GROUND:C_GROUND + 2] = opt.ground
-    cfg[C_LAW], cfg[C_SAME_TERMS] = law, same_model and sensors.exact
-    cfg[C_EXACT], cfg[C_DELAY] = sensors.exact, opt.sensor_delay
-    cfg[C_PUSH_TIME], cfg[C_SUBSTEPS], cfg[C_DT] = opt.push_time, opt.substeps, opt.dt
-    cfg[C_UPDATE_ON_EVENT] = opt.update_on_event
-    S = np.zeros(S_SIZE)
-    S[S_MODE] = FLIGHT
-    S[S_PUSH] = opt.push_impulse != 0.0
+    cfg[CFG.friction], cfg[CFG.weight] = opt.friction, robot.total_mass * robot.params.gravity
+    cfg[CFG.act:CFG.act + 4] = opt.actuators.as_array()
+    cfg[CFG.ground:CFG.ground + 2] = opt.ground
+    cfg[CFG.law], cfg[CFG.same_terms] = law, same_model and sensors.exact
+    cfg[CFG.exact], cfg[CFG.delay] = sensors.exact, opt.sensor_delay
+    cfg[CFG.push_time], cfg[CFG.substeps], cfg[CFG.dt] = opt.push_time, opt.substeps, opt.dt
+    cfg[CFG.update_on_event] = opt.update_on_event
+    S = np.zeros(STATE.size)
+    S[STATE.mode] = FLIGHT
+    S[STATE.push] = opt.push_impulse != 0.0
     info = np.zeros(8)
     tau = np.zeros(4)
     ref = np.full(2, np.nan)
@@ -532,28 +561,27 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
         controller.start(0.0, q, v, record)
     except StepFailure as err:
         fail(err.reason, str(err), 0.0)
-    at = AT_TICK
+    at = STAGE.at_tick
     while res.failure is None:
-        P, Qc, Qt, kind, sa, ta, t_apex = (controller.current_program() if law else _NO_PROGRAM)
-        sensors.reserve(n_max - int(S[S_N]) + 2)
+        prog = controller.current_program() if law else _NO_PROGRAM
+        sensors.reserve(n_max - int(S[STATE.n]) + 2)
+        sense = Sense(sensors.sd, sensors.noise, sensors.st, sensors.samples)
         try:
-            segment(P, Qc, Qt, kind, sa, ta, t_apex, tab, ctab, ltab, q, v, tau, ref, S, rec,
-                    info, at, t_end, cfg, sensors.sd, sensors.noise, sensors.st,
-                    sensors.samples)  # fmt: skip
+            segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense)
         except np.linalg.LinAlgError:
-            fail("task_singular", "the task-space matrix E1 S^T is singular", float(S[S_T]))
+            fail("task_singular", "the task-space matrix E1 S^T is singular", float(S[STATE.t]))
             break
         code = int(info[0])
-        t = float(S[S_T])
-        mode = int(S[S_MODE])
-        n = int(S[S_N])
-        if code in (DONE, STOPPED):
+        t = float(S[STATE.t])
+        mode = int(S[STATE.mode])
+        n = int(S[STATE.n])
+        if code in (RETURN.done, RETURN.stopped):
             break
-        if code == FAILED:
+        if code == RETURN.failed:
             reason, message = _failure_message(int(info[1]), info, opt)
             fail(reason, message, float(info[2]))
             break
-        if code == NEED_CONTROL:  # the controller decides in Python, the torque is compiled
+        if code == RETURN.need_control:  # the controller decides in Python, the torque is compiled
             try:
                 controller.decide(t, *seen(), mode)
             except StepFailure as err:
@@ -561,28 +589,28 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
                 break
             at = RESUME[int(info[1]) - 1]
             if stop is not None and stop(res):  # the apex update records a stride
-                S[S_STOP] = 1.0
+                S[STATE.stop] = 1.0
             continue
-        if code == NEED_TORQUE:  # the controller's own control call, in Python
+        if code == RETURN.need_torque:  # the controller's own control call, in Python
             qs, vs = seen()
             tq = checked_torque(controller, t, qs.copy(), vs.copy(), mode, fail)
             if tq is None:
                 break
             tau[:] = tq
             ref[:] = reference(t, mode) if reference is not None else np.nan
-            S[S_GIVEN] = 1.0
+            S[STATE.given] = 1.0
             at = RESUME[int(info[1]) - 1]
             if stop is not None and stop(res):
-                S[S_STOP] = 1.0
+                S[STATE.stop] = 1.0
             continue
         kind_ev, tt, leg = int(info[1]), float(info[2]), int(info[3])
-        if kind_ev == 4:  # a push at this tick, before its state is recorded
+        if kind_ev == EVENT.push:  # a push at this tick, before its state is recorded
             v[:] = push_fn(q, v, opt.push_impulse, mode, tab)
             record("push", (t, opt.push_impulse))
-            S[S_PUSH] = 0.0
-            at = AT_TICK
+            S[STATE.push] = 0.0
+            at = STAGE.at_tick
             continue
-        if kind_ev == 2:
+        if kind_ev == EVENT.apex:
             res.apexes.append({"t": tt, "q": q.copy(), "v": v.copy(), "com": robot.com(q),
                                "vcom": robot.com_velocity(q, v)})  # fmt: skip
         name = _EVENT_NAMES[kind_ev]
@@ -592,30 +620,30 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
             controller.notify(name, tt, *sensors.measure(q, v), leg)
         except StepFailure as err:
             fail(err.reason, str(err), tt)
-        if kind_ev == 3:  # the liftoff at a tick boundary
-            S[S_MODE], S[S_HAS_ANCHOR] = FLIGHT, 0.0
+        if kind_ev == EVENT.unload:  # the liftoff at a tick boundary
+            S[STATE.mode], S[STATE.has_anchor] = FLIGHT, 0.0
             MODE[n] = FLIGHT
-            rec[9][n, 0] = FLIGHT
-            at = AFTER_UNLOAD
+            rec.mode[n, 0] = FLIGHT
+            at = STAGE.after_unload
         else:  # a contact switch recomputes the torque (update_on_event), an apex does not
-            at = AFTER_EVENT if kind_ev < 2 else SUBSTEPS
+            at = STAGE.after_event if kind_ev < EVENT.apex else STAGE.substeps
         if res.failure is not None:
             break
         if progress is not None:
             progress(tt)
         if stop is not None and stop(res):
-            S[S_STOP] = 1.0
-    n = int(S[S_N])
-    MODE[:n] = rec[9][:n, 0].astype(int)
-    res.max_constraint_drift = float(S[S_DRIFT])
-    nc = int(S[S_NC])
-    res.control_t = rec[5][:nc, 0].copy()
-    res.control_mode = rec[6][:nc, 0].astype(int)
-    res.control_com = rec[7][:nc].copy()
-    res.control_ref = rec[8][:nc].copy()
-    return finish(res, n, float(S[S_T]), q, v, int(S[S_MODE]), None, wall0)
+            S[STATE.stop] = 1.0
+    n = int(S[STATE.n])
+    MODE[:n] = rec.mode[:n, 0].astype(int)
+    res.max_constraint_drift = float(S[STATE.drift])
+    nc = int(S[STATE.calls])
+    res.control_t = rec.call_t[:nc, 0].copy()
+    res.control_mode = rec.call_mode[:nc, 0].astype(int)
+    res.control_com = rec.call_com[:nc].copy()
+    res.control_ref = rec.call_ref[:nc].copy()
+    return finish(res, n, float(S[STATE.t]), q, v, int(S[STATE.mode]), None, wall0)
 
 
 #: The program of a controller whose law runs in Python (the loop does not read it).
-_NO_PROGRAM = (np.zeros(30), np.zeros((7, 6, 2)), np.zeros((7, 2)), 0, task_law.NO_SLIP,
-               task_law.NO_TSLIP, 0.0)  # fmt: skip
+_NO_PROGRAM = task_law.program(np.zeros(PROG.size), np.zeros((SLOT.size, 6, 2)),
+                               np.zeros((SLOT.size, 2)), (0, task_law.NO_SLIP, 0.0))

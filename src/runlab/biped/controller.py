@@ -49,14 +49,13 @@ from typing import Any
 import numpy as np
 
 from runlab.biped import kernel, task_law
-from runlab.biped import program as layout
 from runlab.biped.actuators import NO_LIMITS, ActuatorParams
 from runlab.biped.controller_params import ControllerParams
 from runlab.biped.equations import FLIGHT, pin_all_terms
 from runlab.biped.model import TH, PlanarBiped
 from runlab.biped.options import Backend
 from runlab.biped.planners import MeasuredState, SlipStride, ballistic
-from runlab.biped.program import REF_FLIGHT, REF_STANCE
+from runlab.biped.program import PROG, REF_FLIGHT, REF_STANCE, SLOT, Program
 from runlab.biped.trajectories import Blend, Quintic, SwingPath
 from runlab.errors import RunlabError, StepFailure
 from runlab.hybrid.protocols import StepPlanner, StridePlan
@@ -121,7 +120,7 @@ class SlipEmbeddingController:
         self._lift = None
         self._blends: list[Blend] = []  # of the two tasks, from the last reference switch
         self._ref_kind = REF_FLIGHT
-        self._program: tuple | None = None  # program(), until the next decision
+        self._program: Program | None = None  # program(), until the next decision
         self._landing_force = self.p.landing_load * robot.total_mass * self.g  # [N]
         self.actuators = actuators or NO_LIMITS
         self._act = self.actuators.as_array()
@@ -172,8 +171,7 @@ class SlipEmbeddingController:
     def _primary_foot(self, t: float):
         """The primary foot's desired position, velocity and acceleration at ``t`` in flight
         (:func:`~runlab.biped.task_law.primary_foot`, the law's own path)."""
-        P, Qc, Qt, _ = self.program()
-        x, y, vx, vy, ax, ay = task_law.primary_foot(P, Qc, Qt, t)
+        x, y, vx, vy, ax, ay = task_law.primary_foot(self.program(), t)
         return np.array([x, y]), np.array([vx, vy]), np.array([ax, ay])
 
     def _above_ground(self, c: np.ndarray) -> np.ndarray:
@@ -264,9 +262,7 @@ class SlipEmbeddingController:
         from the measured task state onto them."""
         self._ref_kind = kind
         self._blends = []
-        P, Qc, Qt, (dense_kind, args, t_apex) = self.program()
-        sa, ta = (args, task_law.NO_TSLIP) if dense_kind == 0 else (task_law.NO_SLIP, args)
-        p, vel, _, _ = task_law.base_refs(P, Qc, Qt, dense_kind, sa, ta, t_apex, t)
+        p, vel, _, _ = task_law.base_refs(self.program(), t)
         w, wd = self._task_state(q, v)
         self._blends = [Blend(t, self.p.blend_time, w[2 * i:2 * i + 2] - p[2 * i:2 * i + 2],
                               wd[2 * i:2 * i + 2] - vel[2 * i:2 * i + 2]) for i in range(2)]
@@ -345,31 +341,30 @@ class SlipEmbeddingController:
             else:
                 self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
 
-    def program(self) -> tuple:
-        """The installed references as arrays, for the compiled tick
-        (:mod:`runlab.biped.compiled_loop`), which evaluates them with the same operations.
+    def program(self) -> Program:
+        """The controller's decisions as arrays, which its law reads
+        (:func:`runlab.biped.task_law.torque`, in :meth:`control` or in runlab's loop).
 
-        Returns ``(P, Qc, Qt, plan)``: scalars ``P`` (layout ``P_*`` of
-        :mod:`runlab.biped.program`), quintic coefficients ``Qc`` (7, 6, 2) and their
-        time intervals ``Qt`` (7, 2) (slots: three swing-path segments, the foot height, the
-        lift, the two blends), and the plan's dense arrays ``plan``
-        (:meth:`~runlab.biped.planners.StepStride.dense`).
+        Returns a :class:`~runlab.biped.program.Program`: the scalars ``P`` (layout
+        ``PROG``), the quintic coefficients ``Qc`` and their time intervals ``Qt`` (slots
+        ``SLOT``: three swing-path segments, the foot height, the lift, the two blends), and
+        the plan's dense arrays (:meth:`~runlab.biped.planners.StepStride.dense`).
         """
-        P = np.zeros(layout.P_SIZE)
-        Qc = np.zeros((7, 6, 2))
-        Qt = np.zeros((7, 2))
+        P = np.zeros(PROG.size)
+        Qc = np.zeros((SLOT.size, 6, 2))
+        Qt = np.zeros((SLOT.size, 2))
         p = self.p
-        P[layout.P_KIND] = self._ref_kind
-        P[layout.P_PRIMARY] = self.primary
-        P[layout.P_G], P[layout.P_KP], P[layout.P_KD] = self.g, p.kp, p.kd
-        P[layout.P_MIN_LOAD] = p.min_load
-        P[layout.P_FRICTION] = p.command_friction
-        P[layout.P_CLEAR] = self._ground + p.clearance
-        P[layout.P_GROUND] = self._ground
+        P[PROG.kind] = self._ref_kind
+        P[PROG.primary] = self.primary
+        P[PROG.g], P[PROG.kp], P[PROG.kd] = self.g, p.kp, p.kd
+        P[PROG.min_load] = p.min_load
+        P[PROG.friction] = p.command_friction
+        P[PROG.clear] = self._ground + p.clearance
+        P[PROG.ground] = self._ground
         t0, c0, v0 = self._lo_state
-        P[layout.P_LO_T] = t0
-        P[layout.P_LO_C : layout.P_LO_C + 2] = c0
-        P[layout.P_LO_V : layout.P_LO_V + 2] = v0
+        P[PROG.lo_t] = t0
+        P[PROG.lo_c : PROG.lo_c + 2] = c0
+        P[PROG.lo_v : PROG.lo_v + 2] = v0
 
         def put(slot, quintic):
             n = quintic.coeffs.shape[1]
@@ -378,48 +373,43 @@ class SlipEmbeddingController:
 
         if self._ref_kind == REF_FLIGHT:
             segs = self._foot_x.segments
-            P[layout.P_NSEG] = len(segs)
+            P[PROG.nseg] = len(segs)
             for i, seg in enumerate(segs):
-                put(layout.Q_SWING + i, seg)
-            P[layout.P_FOOT_X_T1], P[layout.P_FOOT_X_TARGET] = self._foot_x.t1, self._foot_x_target
-            put(layout.Q_FOOT_Y, self._foot_y)
-            put(layout.Q_LIFT, self._lift)
+                put(SLOT.swing + i, seg)
+            P[PROG.foot_x_t1], P[PROG.foot_x_target] = self._foot_x.t1, self._foot_x_target
+            put(SLOT.foot_y, self._foot_y)
+            put(SLOT.lift, self._lift)
         else:
-            P[layout.P_FOOT : layout.P_FOOT + 2] = self._stance_foot
+            P[PROG.foot : PROG.foot + 2] = self._stance_foot
         for i, blend in enumerate(self._blends):
-            put(layout.Q_BLEND + i, blend._q)
+            put(SLOT.blend + i, blend._q)
         plan = self._plan
-        P[layout.P_PLAN_T0], P[layout.P_TD_SHIFT] = plan.t0, self._td_shift
-        P[layout.P_LOAD_END] = self._load_end()
-        P[layout.P_APEX_PENDING] = self._apex_pending
-        P[layout.P_LANDING_WINDOW] = p.landing_window
-        P[layout.P_LANDING_FORCE] = self._landing_force
-        P[layout.P_ACT : layout.P_ACT + 4] = self._act
-        P[layout.P_LAND_SPEED] = p.land_speed
-        return P, Qc, Qt, plan.dense()
+        P[PROG.plan_t0], P[PROG.td_shift] = plan.t0, self._td_shift
+        P[PROG.load_end] = self._load_end()
+        P[PROG.apex_pending] = self._apex_pending
+        P[PROG.landing_window] = p.landing_window
+        P[PROG.landing_force] = self._landing_force
+        P[PROG.act : PROG.act + 4] = self._act
+        P[PROG.land_speed] = p.land_speed
+        return task_law.program(P, Qc, Qt, plan.dense())
 
-    def current_program(self) -> tuple:
-        """:meth:`program` as the law reads it, ``(P, Qc, Qt, kind, sa, ta, t_apex)``, kept
-        until the next decision."""
+    def current_program(self) -> Program:
+        """:meth:`program`, kept until the next decision."""
         if self._program is None:
-            P, Qc, Qt, (kind, args, t_apex) = self.program()
-            sa, ta = (args, task_law.NO_TSLIP) if kind == 0 else (task_law.NO_SLIP, args)
-            self._program = (P, Qc, Qt, kind, sa, ta, t_apex)
+            self._program = self.program()
         return self._program
 
     def planned_com_state(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The plan's COM position, velocity and acceleration at ``t`` [m, m/s, m/s^2],
         re-anchored at the touchdown and above the believed ground
         (:func:`~runlab.biped.task_law.plan_com`, what the stance law tracks)."""
-        P, _, _, kind, sa, ta, t_apex = self.current_program()
-        x, y, vx, vy, ax, ay = task_law.plan_com(P, kind, sa, ta, t_apex, t)
+        x, y, vx, vy, ax, ay = task_law.plan_com(self.current_program(), t)
         return np.array([x, y]), np.array([vx, vy]), np.array([ax, ay])
 
     def reference(self, t: float, mode: int) -> np.ndarray:
         """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight
         (:func:`~runlab.biped.task_law.reference`)."""
-        P, _, _, kind, sa, ta, t_apex = self.current_program()
-        return task_law.reference(P, kind, sa, ta, t_apex, t, mode)
+        return task_law.reference(self.current_program(), t, mode)
 
     def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> None:
         """The decision that a control call may have to make first: the apex update of the
@@ -434,11 +424,10 @@ class SlipEmbeddingController:
         decision due first (:meth:`decide`), then the law
         (:func:`runlab.biped.task_law.torque`) on this controller's model terms."""
         self.decide(t, q, v, mode)
-        P, Qc, Qt, kind, sa, ta, t_apex = self.current_program()
+        prog = self.current_program()
         terms = self._terms(q, v, self._model)
         try:
-            return task_law.torque(P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, terms,
-                                   self._tab)[0]  # fmt: skip
+            return task_law.torque(prog, t, q, v, mode, terms, self._tab)[0]
         except np.linalg.LinAlgError:
             raise StepFailure("task_singular", "the task-space matrix E1 S^T is singular",
                               time=t) from None  # fmt: skip

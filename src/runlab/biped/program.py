@@ -1,40 +1,67 @@
-"""Layout of the reference program that the task-space controller exports for the compiled
-loop (:meth:`runlab.biped.controller.SlipEmbeddingController.program`,
-:mod:`runlab.biped.compiled_loop`).
+"""Layout of the program that the task-space controller exports for its law
+(:meth:`runlab.biped.controller.SlipEmbeddingController.program`,
+:mod:`runlab.biped.task_law`, :mod:`runlab.biped.compiled_loop`).
+
+The program is the controller's decisions as arrays: the scalars ``P`` (:data:`PROG`), the
+quintics' coefficients ``Qc`` (slots, 6, 2) and their intervals ``Qt`` (slots, 2)
+(:data:`SLOT`), and the plan's dense arrays.
 """
 
-#: Which references are installed (``P[P_KIND]``).
+from typing import NamedTuple
+
+import numpy as np
+
+from runlab.layout import layout
+
+#: Which references are installed (``P[PROG.kind]``).
 REF_FLIGHT = 0
 REF_STANCE = 1
 
-# Layout of the scalar program P (SlipEmbeddingController.program).
-P_KIND = 0  # REF_FLIGHT or REF_STANCE
-P_PRIMARY = 1
-P_G = 2
-P_KP = 3
-P_KD = 4
-P_MIN_LOAD = 5
-P_FRICTION = 6
-P_CLEAR = 7
-P_LO_T = 8
-P_LO_C = 9  # 2
-P_LO_V = 11  # 2
-P_NSEG = 13
-P_FOOT_X_T1 = 14
-P_FOOT_X_TARGET = 15
-P_FOOT = 16  # 2
-P_PLAN_T0 = 18
-P_TD_SHIFT = 19
-P_LOAD_END = 20
-P_APEX_PENDING = 21
-P_LANDING_WINDOW = 22
-P_LANDING_FORCE = 23  # [N]
-P_ACT = 24  # 4: the controller's actuator model, ActuatorParams.as_array()
-P_LAND_SPEED = 28
-P_GROUND = 29  # [m] the ground level the controller believes (plans are relative to it)
-P_SIZE = 30
-# Quintic slots of Qc / Qt.
-Q_SWING = 0  # 3
-Q_FOOT_Y = 3
-Q_LIFT = 4
-Q_BLEND = 5  # 2
+#: The scalar program ``P``.
+PROG = layout(
+    "Program",
+    kind=1,  # REF_FLIGHT or REF_STANCE
+    primary=1,  # the primary leg
+    g=1,  # [m/s^2]
+    kp=1,
+    kd=1,  # the task gains
+    min_load=1,
+    friction=1,  # the stance shaping (ControllerParams.min_load, command_friction)
+    clear=1,  # [m] the secondary foot's height in stance
+    lo_t=1,  # [s] the ballistic flight's start (liftoff)
+    lo_c=2,  # [m] its COM
+    lo_v=2,  # [m/s] its COM velocity
+    nseg=1,  # segments of the swing path
+    foot_x_t1=1,  # [s] the swing path's end
+    foot_x_target=1,  # [m] the foot target
+    foot=2,  # [m] the stance foot
+    plan_t0=1,  # [s] the plan's start (its apex)
+    td_shift=1,  # [s] the plan's time shift at touchdown
+    load_end=1,  # [s] plan time of mid-stance
+    apex_pending=1,  # the apex update is still to come
+    landing_window=1,  # [s]
+    landing_force=1,  # [N]
+    act=4,  # the controller's actuator model, ActuatorParams.as_array()
+    land_speed=1,  # [m/s]
+    ground=1,  # [m] the ground level the controller believes (plans are relative to it)
+)
+
+#: The quintic slots of ``Qc`` / ``Qt``.
+SLOT = layout("QuinticSlots", swing=3, foot_y=1, lift=1, blend=2)
+
+
+class Program(NamedTuple):
+    """The program as the law reads it (:func:`runlab.biped.task_law.program` makes one).
+
+    ``slip`` holds the SLIP plan's dense arrays when ``kind`` is 0, ``tslip`` the
+    TSLIP-VPPC plan's when it is 1; the other one is a stand-in of the same types (numba
+    types both).
+    """
+
+    P: np.ndarray  # (PROG.size,)
+    Qc: np.ndarray  # (SLOT.size, 6, 2) quintic coefficients
+    Qt: np.ndarray  # (SLOT.size, 2) their intervals [s]
+    kind: int  # the plan's dense kind (0 SLIP, 1 TSLIP-VPPC)
+    slip: tuple
+    tslip: tuple
+    t_apex: float  # [s] the plan's apex time

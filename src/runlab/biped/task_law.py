@@ -3,9 +3,10 @@
 :class:`~runlab.biped.controller.SlipEmbeddingController` is two things: its decisions at
 events (planning, foot placement, re-plans, the blends onto new references), taken in
 Python, and this law, which turns the decisions and the measured state into torques at
-every tick. The decisions reach the law as a *program*: the scalars ``P`` (layout ``P_*``
-of :mod:`runlab.biped.program`), the quintics ``Qc``/``Qt`` (slots ``Q_*``) and the plan's
-dense arrays (:meth:`~runlab.biped.planners.StepStride.dense`), exported by
+every tick. The decisions reach the law as a *program*
+(:class:`~runlab.biped.program.Program`): the scalars ``P`` (layout ``PROG``), the quintics
+``Qc``/``Qt`` (slots ``SLOT``) and the plan's dense arrays
+(:meth:`~runlab.biped.planners.StepStride.dense`), exported by
 :meth:`SlipEmbeddingController.program`.
 
 Every caller runs these functions: the controller's own :meth:`control` (any loop, a
@@ -41,36 +42,7 @@ from runlab.biped.equations import FLIGHT
 from runlab.biped.landing import landing_guard
 from runlab.biped.osc import osc_affine
 from runlab.biped.priority import limited_solve
-from runlab.biped.program import (
-    P_ACT,
-    P_CLEAR,
-    P_FOOT,
-    P_FOOT_X_T1,
-    P_FOOT_X_TARGET,
-    P_FRICTION,
-    P_G,
-    P_GROUND,
-    P_KD,
-    P_KIND,
-    P_KP,
-    P_LAND_SPEED,
-    P_LANDING_FORCE,
-    P_LANDING_WINDOW,
-    P_LO_C,
-    P_LO_T,
-    P_LO_V,
-    P_LOAD_END,
-    P_MIN_LOAD,
-    P_NSEG,
-    P_PLAN_T0,
-    P_PRIMARY,
-    P_TD_SHIFT,
-    Q_BLEND,
-    Q_FOOT_Y,
-    Q_LIFT,
-    Q_SWING,
-    REF_FLIGHT,
-)  # fmt: skip
+from runlab.biped.program import PROG, REF_FLIGHT, SLOT, Program
 from runlab.slip import _dense as slip_dense
 from runlab.tslip import _dense as tslip_dense
 
@@ -95,26 +67,26 @@ def _q(Qc, Qt, slot, j, t):
 @jit
 def _ballistic(P, t):
     """As :func:`runlab.biped.planners.ballistic` (same operations), as six floats."""
-    g = P[P_G]
-    s = t - P[P_LO_T]
-    px = P[P_LO_C] + P[P_LO_V] * s + 0.0
-    py = P[P_LO_C + 1] + P[P_LO_V + 1] * s + -0.5 * g * s * s
-    return px, py, P[P_LO_V] + 0.0, P[P_LO_V + 1] + -g * s, 0.0, -g
+    g = P[PROG.g]
+    s = t - P[PROG.lo_t]
+    px = P[PROG.lo_c] + P[PROG.lo_v] * s + 0.0
+    py = P[PROG.lo_c + 1] + P[PROG.lo_v + 1] * s + -0.5 * g * s * s
+    return px, py, P[PROG.lo_v] + 0.0, P[PROG.lo_v + 1] + -g * s, 0.0, -g
 
 
 @jit
 def _swing_x(P, Qc, Qt, t):
     """The swing path's horizontal offset from the ballistic COM (its segments, in order,
     as :class:`~runlab.biped.trajectories.SwingPath`)."""
-    nseg = int(P[P_NSEG])
+    nseg = int(P[PROG.nseg])
     for i in range(nseg - 1):
-        if t < Qt[Q_SWING + i, 1]:
-            return _q(Qc, Qt, Q_SWING + i, 0, t)
-    return _q(Qc, Qt, Q_SWING + nseg - 1, 0, t)
+        if t < Qt[SLOT.swing + i, 1]:
+            return _q(Qc, Qt, SLOT.swing + i, 0, t)
+    return _q(Qc, Qt, SLOT.swing + nseg - 1, 0, t)
 
 
 @jit
-def primary_foot(P, Qc, Qt, t):
+def primary_foot(prog, t):
     """The primary (landing) foot's desired ``(x, y, vx, vy, ax, ay)`` in flight [m, m/s,
     m/s^2]: the swing path from the ballistic COM to the foot target in x, a quintic in y.
 
@@ -122,54 +94,57 @@ def primary_foot(P, Qc, Qt, t):
     touchdown vector while extending at ``land_speed``, so it falls with the body onto
     lower ground.
     """
+    P, Qc, Qt = prog.P, prog.Qc, prog.Qt
     cx, cy, cvx, cvy, cax, cay = _ballistic(P, t)
-    py, vy, ay = _q(Qc, Qt, Q_FOOT_Y, 0, t)
-    t1 = Qt[Q_FOOT_Y, 1]
+    py, vy, ay = _q(Qc, Qt, SLOT.foot_y, 0, t)
+    t1 = Qt[SLOT.foot_y, 1]
     if t > t1:
         c1y = _ballistic(P, t1)[1]
-        land = P[P_LAND_SPEED]
+        land = P[PROG.land_speed]
         py = cy - (c1y - py) - land * (t - t1)
         vy, ay = cvy - land, cay
-    if t >= P[P_FOOT_X_T1]:
-        return P[P_FOOT_X_TARGET], py, 0.0, vy, 0.0, ay
+    if t >= P[PROG.foot_x_t1]:
+        return P[PROG.foot_x_target], py, 0.0, vy, 0.0, ay
     u, du, ddu = _swing_x(P, Qc, Qt, t)
     return cx + u, py, cvx + du, vy, cax + ddu, ay
 
 
 @jit
-def plan_com(P, kind, sa, ta, t_apex, t):
+def plan_com(prog, t):
     """The plan's COM ``(pos, vel, acc)`` at world time ``t`` (re-anchored at touchdown)."""
-    pt = t - P[P_PLAN_T0] - P[P_TD_SHIFT]
-    pt = min(max(pt, 0.0), t_apex)
-    if kind == 0:  # the floats of slip._dense.com_state_at
+    P, sa, ta = prog.P, prog.slip, prog.tslip
+    pt = t - P[PROG.plan_t0] - P[PROG.td_shift]
+    pt = min(max(pt, 0.0), prog.t_apex)
+    if prog.kind == 0:  # the floats of slip._dense.com_state_at
         x, y, vx, vy, ax, ay = slip_dense._state(pt, sa[0], sa[1], sa[2], sa[3], sa[4], sa[5],
                                                  sa[6])  # fmt: skip
-        return x, y + P[P_GROUND], vx, vy, ax, ay
+        return x, y + P[PROG.ground], vx, vy, ax, ay
     out = np.empty(9)
     tslip_dense.state_at(pt, ta[0], ta[1], ta[2], ta[3], ta[4], ta[5], ta[6], out)
-    return out[0], out[1] + P[P_GROUND], out[3], out[4], out[6], out[7]
+    return out[0], out[1] + P[PROG.ground], out[3], out[4], out[6], out[7]
 
 
 @jit
-def base_refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
+def base_refs(prog, t):
     """The two task references before their blends: ``(ref, ref_v, ref_a)`` (4,) and the
     COM position of their base path (ballistic in flight, the plan in stance)."""
+    P, Qc, Qt = prog.P, prog.Qc, prog.Qt
     r = np.empty(4)
     rv = np.empty(4)
     ra = np.empty(4)
     base = np.empty(2)
-    if P[P_KIND] == REF_FLIGHT:  # ballistic COM over the primary foot; lifted secondary
+    if P[PROG.kind] == REF_FLIGHT:  # ballistic COM over the primary foot; lifted secondary
         cx, cy, cvx, cvy, cax, cay = _ballistic(P, t)
-        fx, fy, fvx, fvy, fax, fay = primary_foot(P, Qc, Qt, t)
+        fx, fy, fvx, fvy, fax, fay = primary_foot(prog, t)
         wx, wvx, wax = cx - fx, cvx - fvx, cax - fax
-        h, hv, ha = _q(Qc, Qt, Q_LIFT, 0, t)
+        h, hv, ha = _q(Qc, Qt, SLOT.lift, 0, t)
         r[0], r[1], r[2], r[3] = wx, cy - fy, -wx, cy - h
         rv[0], rv[1], rv[2], rv[3] = wvx, cvy - fvy, -wvx, cvy - hv
         ra[0], ra[1], ra[2], ra[3] = wax, cay - fay, -wax, cay - ha
     else:  # stance: the plan's COM over the stance foot, the secondary mirrored
-        cx, cy, cvx, cvy, cax, cay = plan_com(P, kind, sa, ta, t_apex, t)
-        footx, footy = P[P_FOOT], P[P_FOOT + 1]
-        r[0], r[1], r[2], r[3] = cx - footx, cy - footy, -(cx - footx), cy - P[P_CLEAR]
+        cx, cy, cvx, cvy, cax, cay = plan_com(prog, t)
+        footx, footy = P[PROG.foot], P[PROG.foot + 1]
+        r[0], r[1], r[2], r[3] = cx - footx, cy - footy, -(cx - footx), cy - P[PROG.clear]
         rv[0], rv[1], rv[2], rv[3] = cvx, cvy, -cvx, cvy
         ra[0], ra[1], ra[2], ra[3] = cax, cay, -cax, cay
     base[0], base[1] = cx, cy
@@ -177,11 +152,11 @@ def base_refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
 
 
 @jit
-def refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
+def refs(prog, t):
     """The two task references with their blends (:func:`base_refs` plus the blends)."""
-    r, rv, ra, base = base_refs(P, Qc, Qt, kind, sa, ta, t_apex, t)
+    r, rv, ra, base = base_refs(prog, t)
     for i in range(4):
-        bp, bv, ba = _q(Qc, Qt, Q_BLEND + i // 2, i % 2, t)
+        bp, bv, ba = _q(prog.Qc, prog.Qt, SLOT.blend + i // 2, i % 2, t)
         r[i] = r[i] + bp
         rv[i] = rv[i] + bv
         ra[i] = ra[i] + ba
@@ -189,28 +164,30 @@ def refs(P, Qc, Qt, kind, sa, ta, t_apex, t):
 
 
 @jit
-def reference(P, kind, sa, ta, t_apex, t, mode):
+def reference(prog, t, mode):
     """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight."""
     out = np.empty(2)
     if mode != FLIGHT:
-        out[0], out[1] = plan_com(P, kind, sa, ta, t_apex, t)[0:2]
+        out[0], out[1] = plan_com(prog, t)[0:2]
     else:
-        out[0], out[1] = _ballistic(P, t)[0:2]
+        out[0], out[1] = _ballistic(prog.P, t)[0:2]
     return out
 
 
 @jit
-def torque(P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, terms, tab):
+def torque(prog, t, q, v, mode, terms, tab):
     """The joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] at ``t`` in ``mode``,
-    from the program, the measured state ``(q, v)`` and the controller model's terms there
-    (``terms``: :func:`~runlab.biped.kernel.all_terms`' tuple; ``tab``: the model's
+    from the program ``prog`` (:class:`~runlab.biped.program.Program`), the measured state
+    ``(q, v)`` and the controller model's terms there (``terms``:
+    :func:`~runlab.biped.kernel.all_terms`' tuple; ``tab``: the model's
     :func:`~runlab.biped.kernel.tables`, for the landing guard). Also the references' base
     COM position at ``t``.
 
     Raises ``numpy.linalg.LinAlgError`` when the task matrix ``E1 S^T`` is singular.
     """
+    P = prog.P
     M, h, com, _, Jcom, dJcom_v, feet, Jfeet, dJfeet_v = terms
-    prim = int(P[P_PRIMARY])
+    prim = int(P[PROG.primary])
     Jw = np.empty((4, NQ))
     dJw_v = np.empty(4)
     w = np.empty(4)
@@ -223,25 +200,25 @@ def torque(P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, terms, tab):
             w[2 * i + j] = com[j] - feet[leg, j]
     wd = Jw @ v
     A, b = osc_affine(M, h, Jw, dJw_v, Jfeet, dJfeet_v, mode)
-    ref, ref_v, ref_a, base = refs(P, Qc, Qt, kind, sa, ta, t_apex, t)
-    kd, kp = P[P_KD], P[P_KP]
+    ref, ref_v, ref_a, base = refs(prog, t)
+    kd, kp = P[PROG.kd], P[PROG.kp]
     wdd = np.empty(4)
     for i in range(4):
         wdd[i] = ref_a[i] + kd * (ref_v[i] - wd[i]) + kp * (ref[i] - w[i])
     if mode != FLIGHT:
         # lambda = m (r_COM'' + g) with the stance foot fixed (w1 = r_COM - r_f1).
-        g = P[P_G]
-        if t - P[P_PLAN_T0] - P[P_TD_SHIFT] < P[P_LOAD_END]:
-            wdd[1] = max(wdd[1], -g * (1.0 - P[P_MIN_LOAD]))
-        limit = P[P_FRICTION] * max(wdd[1] + g, 0.0)
+        g = P[PROG.g]
+        if t - P[PROG.plan_t0] - P[PROG.td_shift] < P[PROG.load_end]:
+            wdd[1] = max(wdd[1], -g * (1.0 - P[PROG.min_load]))
+        limit = P[PROG.friction] * max(wdd[1] + g, 0.0)
         wdd[0] = min(max(wdd[0], -limit), limit)
-    if P[P_ACT] == 0.0:
+    if P[PROG.act] == 0.0:
         tau = np.linalg.solve(A, wdd - b)
     else:
-        tau = limited_solve(A, wdd - b, v, P[P_ACT:P_ACT + 4])[0]
-    if mode == FLIGHT and P[P_LANDING_WINDOW] > 0.0:
-        landing_guard(tau, q, v, prim, tab, feet, Jfeet, P[P_LANDING_WINDOW],
-                      P[P_LANDING_FORCE])  # fmt: skip
+        tau = limited_solve(A, wdd - b, v, P[PROG.act:PROG.act + 4])[0]
+    if mode == FLIGHT and P[PROG.landing_window] > 0.0:
+        landing_guard(tau, q, v, prim, tab, feet, Jfeet, P[PROG.landing_window],
+                      P[PROG.landing_force])  # fmt: skip
     return tau, base
 
 
@@ -250,6 +227,15 @@ NO_SLIP = (np.zeros(3), np.zeros(2), np.zeros(4), np.zeros(2), np.zeros((2, 4)),
            np.zeros((2, 2)), np.zeros(7))  # fmt: skip
 NO_TSLIP = (np.zeros(4), np.zeros(4), np.zeros(6), np.zeros(2), np.zeros((2, 6)),
             np.zeros((2, 3)), (0.0,) * 10)  # fmt: skip
+
+def program(P: np.ndarray, Qc: np.ndarray, Qt: np.ndarray, dense: tuple) -> Program:
+    """The :class:`~runlab.biped.program.Program` of the arrays and the plan's dense arrays
+    ``dense = (kind, args, t_apex)`` (:meth:`~runlab.biped.planners.StepStride.dense`)."""
+    kind, args, t_apex = dense
+    if kind == 0:
+        return Program(P, Qc, Qt, kind, args, NO_TSLIP, t_apex)
+    return Program(P, Qc, Qt, kind, NO_SLIP, args, t_apex)
+
 
 _NAMES = ("_q", "_ballistic", "_swing_x", "primary_foot", "plan_com", "base_refs", "refs",
           "reference", "torque")  # fmt: skip
