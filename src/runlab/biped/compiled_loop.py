@@ -6,7 +6,9 @@ the control call, the RK4 steps, the event search, the records and the end-of-ti
 It returns to Python at a contact event or an apex (the controller's ``notify``), at a
 push, at a decision of the controller's (the apex update of the foot placement), and, for
 a controller whose law it cannot run, at every control call. :func:`simulate_plant` is the
-Python side: the controller's decisions, failures, ``stop`` and ``progress``.
+Python side: the controller's decisions, failures, ``stop`` and ``progress``. The plant is a
+:class:`~runlab.hybrid.Plant`, :class:`~runlab.biped.dynamics.BipedDynamics` on either
+backend; the segment calls the same functions of :mod:`runlab.biped.dynamics` inline.
 
 What runs where (the result's ``engine``, with the reason in ``engine_reason``):
 
@@ -39,6 +41,7 @@ from runlab.biped import kernel, sensing, task_law
 from runlab.biped.coordinates import LEG_JOINTS, TH, Y
 from runlab.biped.dynamics import (
     FLIGHT,
+    BipedDynamics,
     _pin_com,
     _pin_com_velocity,
     _pin_feet,
@@ -46,7 +49,6 @@ from runlab.biped.dynamics import (
     ground_height,
     impact,
     locate,
-    push,
     rk4_from,
     solve,
 )  # fmt: skip
@@ -442,15 +444,13 @@ def python_twins(pinocchio: bool) -> types.SimpleNamespace:
         if pinocchio:
             dyn = _python_twins()
             env.update(all_terms=_pin_all_terms, _plant_com=_pin_plant_com,
-                       rk4_from=dyn["rk4_from"],
-                       locate=dyn["locate"], impact=dyn["impact"], push=dyn["push"],
+                       rk4_from=dyn["rk4_from"], locate=dyn["locate"], impact=dyn["impact"],
                        kernel=types.SimpleNamespace(feet=_pin_feet,
                                                     com_velocity=_pin_com_velocity))  # fmt: skip
         for name in _LOOP_NAMES:
             py = globals()[name].py_func
             env[name] = types.FunctionType(py.__code__, env, name, py.__defaults__)
-        env["push"] = env.get("push", push)
-        _TWINS[pinocchio] = types.SimpleNamespace(segment=env["_segment"], push=env["push"])
+        _TWINS[pinocchio] = types.SimpleNamespace(segment=env["_segment"])
     return _TWINS[pinocchio]
 
 
@@ -513,7 +513,6 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
     pinocchio = opt.dynamics == "pinocchio"
     loop = python_twins(pinocchio) if engine == "python" else None
     segment = loop.segment if loop is not None else _segment
-    push_fn = loop.push if loop is not None else push
     res = new_result(robot, t_end, opt.dt)
     res.engine, res.engine_reason = engine, why
     T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
@@ -521,7 +520,8 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
     ncall = 2 * n_max + 16
     rec = Records(T.reshape(-1, 1), Q, V, TAU, F, np.zeros((n_max, 1)), np.zeros((ncall, 1)),
                   np.zeros((ncall, 1)), np.zeros((ncall, 2)), np.zeros((ncall, 2)))  # fmt: skip
-    tab = robot if pinocchio else kernel.tables(robot.params)
+    plant = BipedDynamics(robot, opt.dynamics, opt.ground)  # a runlab.hybrid.Plant
+    tab = plant.tab  # what the loop's own (compiled or twin) calls of the plant read
     if law:  # the controller's own model: its terms, and its tables for the landing guard
         models = Models(tab, controller._model, controller._tab)
     else:
@@ -533,7 +533,7 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
                                                            opt.leg_margin)  # fmt: skip
     cfg[CFG.friction], cfg[CFG.weight] = opt.friction, robot.total_mass * robot.params.gravity
     cfg[CFG.act:CFG.act + 4] = opt.actuators.as_array()
-    cfg[CFG.ground:CFG.ground + 2] = opt.ground
+    cfg[CFG.ground:CFG.ground + 2] = plant.ground
     cfg[CFG.law], cfg[CFG.same_terms] = law, same_model and sensors.exact
     cfg[CFG.exact], cfg[CFG.delay] = sensors.exact, opt.sensor_delay
     cfg[CFG.push_time], cfg[CFG.substeps], cfg[CFG.dt] = opt.push_time, opt.substeps, opt.dt
@@ -605,7 +605,7 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
             continue
         kind_ev, tt, leg = int(info[1]), float(info[2]), int(info[3])
         if kind_ev == EVENT.push:  # a push at this tick, before its state is recorded
-            v[:] = push_fn(q, v, opt.push_impulse, mode, tab)
+            v[:] = plant.push(q, v, opt.push_impulse, mode)
             record("push", (t, opt.push_impulse))
             S[STATE.push] = 0.0
             at = STAGE.at_tick
