@@ -38,6 +38,8 @@ test-all: $(VENV)/.installed-dev
 lint: $(VENV)/.installed-dev
 	$(VENV)/bin/ruff check src tests benchmarks tools
 
+# Every benchmark at its full size (tests/test_benchmarks.py runs each with --smoke);
+# bench_fast_path also writes its ratios (issue 22's speed targets) to results/.
 bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_slip.py
 	$(PY) benchmarks/bench_biped.py
@@ -45,6 +47,9 @@ bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_templates.py
 	$(PY) benchmarks/bench_coldstart.py
 	$(PY) benchmarks/bench_world.py
+	$(PY) benchmarks/bench_animate.py
+	mkdir -p results
+	$(PY) benchmarks/bench_fast_path.py --json results/fast_path.json
 
 clean:
 	rm -rf $(VENV) results .pytest_cache .hypothesis

@@ -1,6 +1,8 @@
 """Animation speed: the whole-run renderer against the first one, side by side.
 
-Run with ``.venv/bin/python benchmarks/bench_animate.py``. Prints timings; asserts nothing.
+Run with ``.venv/bin/python benchmarks/bench_animate.py [--smoke]`` (``--smoke``: 3 strides
+at 5 fps, the legacy renderer cut at 10 frames, for ``tests/test_benchmarks.py``). Prints
+timings; asserts nothing.
 
 The reference is the first renderer (kept below as ``legacy``): a model call per frame
 (COM and leg polygons through Pinocchio), 100 dpi, 30 fps cut at 600 frames. Both render
@@ -10,6 +12,7 @@ and seconds per simulated second, and the ratio of the two renderers.
 
 from __future__ import annotations
 
+import argparse
 import tempfile
 import time
 from pathlib import Path
@@ -61,16 +64,19 @@ def legacy(run, path, fps=30, max_frames=600):
     return len(idx), r.t[idx[-1]]
 
 
-def main() -> None:
-    res = biped_run.run(biped_run.BipedRunConfig(schedule="transient"))
+def main(smoke: bool = False) -> None:
+    """Print the figures; ``smoke``: 3 strides at 5 fps, 10 legacy frames (seconds)."""
+    # Strides; the renderers' frame rates (their own defaults) and the legacy one's cut.
+    steps, old_fps, new_fps, frames = (3, 5, 5, 10) if smoke else (50, 30, 20, 600)
+    res = biped_run.run(biped_run.BipedRunConfig(schedule="transient", steps=steps))
     run = res.run
     dur = float(run.sim.t[-1])
     with tempfile.TemporaryDirectory() as d:
         t0 = time.perf_counter()
-        n_old, t_old = legacy(run, Path(d) / "old.gif")
+        n_old, t_old = legacy(run, Path(d) / "old.gif", fps=old_fps, max_frames=frames)
         old = time.perf_counter() - t0
         t0 = time.perf_counter()
-        animate_biped(run, Path(d) / "new.gif")
+        animate_biped(run, Path(d) / "new.gif", fps=new_fps)
         new = time.perf_counter() - t0
         from PIL import Image
 
@@ -84,4 +90,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--smoke", action="store_true", help="tiny sizes (every path, seconds)")
+    main(ap.parse_args().smoke)

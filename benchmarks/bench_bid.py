@@ -1,11 +1,14 @@
 """BID speed figures: one re-plan (both stances, x and y) and closed-loop steps per second.
 
 Prints medians; not a pass/fail test. The paper's MATLAB/Simulink setup did a bit more than
-1000 steps per second at 1 ms sampling; the goal here is >= 20,000 on one core.
+1000 steps per second at 1 ms sampling; the goal here is >= 20,000 on one core. Run with
+``.venv/bin/python benchmarks/bench_bid.py [--smoke]`` (``--smoke``: a few calls and a 1 s
+run, for ``tests/test_benchmarks.py``).
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import time
@@ -71,12 +74,14 @@ def closed_loop_steps_per_s(p: BIDParams, duration: float = 60.0, reps: int = 5)
     return statistics.median(loop), statistics.median(total)
 
 
-def main() -> None:
+def main(smoke: bool = False) -> None:
+    """Print the figures; ``smoke``: a few calls and one 1 s run (every path, seconds)."""
     p = BIDParams()
-    k = replan_kernel_s(p)
-    py = replan_python_s(p)
-    ctl = controller_python_s(p)
-    loop, total = closed_loop_steps_per_s(p)
+    calls = 20 if smoke else 2000
+    k = replan_kernel_s(p, 1000 if smoke else 20_000)
+    py = replan_python_s(p, calls)
+    ctl = controller_python_s(p, calls)
+    loop, total = closed_loop_steps_per_s(p, *((1.0, 1) if smoke else (60.0, 5)))
     print(f"re-plan (2 stances, x and y), compiled kernel: median {k * 1e6:8.2f} us")
     print(f"re-plan through plan_preview() (Python API):   median {py * 1e6:8.2f} us")
     print(f"flight tick of BIDController.control():       median {ctl * 1e6:8.2f} us")
@@ -87,4 +92,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--smoke", action="store_true", help="tiny sizes (every path, seconds)")
+    main(ap.parse_args().smoke)

@@ -1,6 +1,8 @@
 """Biped speed figures: closed-loop real-time factor at 1 kHz and where the time goes.
 
-Run with ``.venv/bin/python benchmarks/bench_biped.py``. Prints medians; asserts nothing.
+Run with ``.venv/bin/python benchmarks/bench_biped.py [--smoke]`` (``--smoke``: 1 stride
+and a few calls of each, every path in seconds, for ``tests/test_benchmarks.py``). Prints
+medians; asserts nothing.
 
 - The real-time factor of ``runlab.biped.run`` on 2 m/s, apex 0.8 m, 20 strides: the
   compiled loop (``SimOptions(engine="compiled")``, the default) side by side with the
@@ -12,10 +14,12 @@ Run with ``.venv/bin/python benchmarks/bench_biped.py``. Prints medians; asserts
 
 from __future__ import annotations
 
+import argparse
 import cProfile
 import pstats
 import statistics
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -26,7 +30,23 @@ from runlab.biped.simulate import simulate
 from runlab.slip import ApexState
 
 APEX = ApexState(0.8, 2.0)
-T_END = 3.3
+
+
+@dataclass(frozen=True)
+class Sizes:
+    """How much each figure runs: ``strides`` per run (over ``t_end`` [s] for
+    :func:`simulate`), ``reps`` runs per real-time factor, ``calls`` per per-call median and
+    ``kernel_calls`` per compiled tick part."""
+
+    strides: int
+    t_end: float
+    reps: int
+    calls: int
+    kernel_calls: int
+
+
+FULL = Sizes(strides=20, t_end=3.3, reps=5, calls=2000, kernel_calls=20000)
+SMOKE = Sizes(strides=1, t_end=0.8, reps=1, calls=20, kernel_calls=200)
 
 
 def median_us(fn, n: int = 2000) -> float:
@@ -38,21 +58,21 @@ def median_us(fn, n: int = 2000) -> float:
     return statistics.median(ts) * 1e6
 
 
-def closed_loop(robot: PlanarBiped, dynamics: str):
-    ctrl = default_controller(robot, [APEX] * 20, dynamics=dynamics)
+def closed_loop(robot: PlanarBiped, dynamics: str, sz: Sizes = FULL):
+    ctrl = default_controller(robot, [APEX] * sz.strides, dynamics=dynamics)
     q0, v0 = initial_state(robot, APEX)
-    res = simulate(robot, ctrl, q0, v0, T_END, options=SimOptions(dynamics=dynamics))
+    res = simulate(robot, ctrl, q0, v0, sz.t_end, options=SimOptions(dynamics=dynamics))
     assert res.failure is None, res.failure.message
     return res, ctrl
 
 
-def breakdown(robot: PlanarBiped) -> dict[str, float]:
+def breakdown(robot: PlanarBiped, sz: Sizes = FULL) -> dict[str, float]:
     """Share of the Python loop's time in the controller, the dynamics and the integration."""
     prof = cProfile.Profile()
-    ctrl = default_controller(robot, [APEX] * 20)
+    ctrl = default_controller(robot, [APEX] * sz.strides)
     q0, v0 = initial_state(robot, APEX)
     prof.enable()
-    simulate(robot, ctrl, q0, v0, T_END, options=SimOptions(engine="python"))
+    simulate(robot, ctrl, q0, v0, sz.t_end, options=SimOptions(engine="python"))
     prof.disable()
     st = pstats.Stats(prof)
     total = max(v[3] for v in st.stats.values())  # simulate()'s cumulative time
@@ -77,12 +97,13 @@ def breakdown(robot: PlanarBiped) -> dict[str, float]:
 
 
 def real_time_factor(robot: PlanarBiped, engine: str, dynamics: str = "compiled",
-                     reps: int = 5) -> tuple[float, float]:
-    """Median real-time factor of ``biped.run`` (20 strides at 2 m/s) and us per tick."""
+                     reps: int = 5, strides: int = 20) -> tuple[float, float]:
+    """Median real-time factor of ``biped.run`` (``strides`` at 2 m/s) and us per tick."""
     rtf, tick = [], []
     for _ in range(reps):
         t0 = time.perf_counter()
-        r = biped.run(robot, [APEX] * 20, options=SimOptions(engine=engine, dynamics=dynamics))
+        r = biped.run(robot, [APEX] * strides,
+                      options=SimOptions(engine=engine, dynamics=dynamics))  # fmt: skip
         wall = time.perf_counter() - t0
         assert not r.fell, r.failure
         rtf.append(r.sim.sim_time_s / wall)
@@ -90,7 +111,7 @@ def real_time_factor(robot: PlanarBiped, engine: str, dynamics: str = "compiled"
     return statistics.median(rtf), statistics.median(tick)
 
 
-def tick_breakdown(robot: PlanarBiped) -> None:
+def tick_breakdown(robot: PlanarBiped, sz: Sizes = FULL) -> None:
     """Median cost of the compiled tick's parts at a flight and a stance state of a run."""
     from numba import njit
 
@@ -129,11 +150,11 @@ def tick_breakdown(robot: PlanarBiped) -> None:
         return s
 
     tab = kernel.tables(robot.params)
-    res, _ = closed_loop(robot, "compiled")
+    res, _ = closed_loop(robot, "compiled", sz)
     for label, sel in (("flight", res.mode < 0), ("stance", res.mode >= 0)):
         j = int(np.flatnonzero(sel)[40])
         q, v, tau, mode, t = res.q[j], res.v[j], res.tau[j], int(res.mode[j]), float(res.t[j])
-        ctl = default_controller(robot, [APEX] * 20)
+        ctl = default_controller(robot, [APEX] * sz.strides)
         simulate(robot, ctl, *initial_state(robot, APEX), t + 1e-9)
         P, Qc, Qt, (kind, args, t_apex) = ctl.program()
         sa, ta = (args, cl._DUMMY_TSLIP) if kind == 0 else (cl._DUMMY_SLIP, args)
@@ -143,32 +164,33 @@ def tick_breakdown(robot: PlanarBiped) -> None:
                           (event_part, (q, v, tau, mode, tab))):  # fmt: skip
             fn(10, *extra)
             t0 = time.perf_counter()
-            fn(20000, *extra)
-            cost.append((time.perf_counter() - t0) / 20000 * 1e6)
+            fn(sz.kernel_calls, *extra)
+            cost.append((time.perf_counter() - t0) / sz.kernel_calls * 1e6)
         print(f"compiled tick, {label}: control {cost[0]:5.1f} us (model terms, references, "
               f"task law, solve), RK4 step {cost[1]:5.1f} us (with its first acceleration), "
               f"events {cost[2]:5.1f} us")  # fmt: skip
 
 
-def main() -> None:
+def main(sz: Sizes = FULL) -> None:
+    """Print every figure at the sizes ``sz``."""
     robot = PlanarBiped()
-    closed_loop(robot, "compiled")  # compile and warm up
+    closed_loop(robot, "compiled", sz)  # compile and warm up
     biped.run(robot, [APEX] * 2)
-    print("# Biped benchmark: 2 m/s, apex 0.8 m, 20 strides, 1 kHz zero-order hold, RK4, "
-          "one core")  # fmt: skip
-    fast, fast_tick = real_time_factor(robot, "compiled")
-    slow, slow_tick = real_time_factor(robot, "python")
-    pin, pin_tick = real_time_factor(robot, "python", "pinocchio", reps=1)
+    print(f"# Biped benchmark: 2 m/s, apex 0.8 m, {sz.strides} strides, 1 kHz zero-order hold, "
+          "RK4, one core")  # fmt: skip
+    fast, fast_tick = real_time_factor(robot, "compiled", reps=sz.reps, strides=sz.strides)
+    slow, slow_tick = real_time_factor(robot, "python", reps=sz.reps, strides=sz.strides)
+    pin, pin_tick = real_time_factor(robot, "python", "pinocchio", reps=1, strides=sz.strides)
     print(f"compiled loop (default):       real-time factor {fast:6.1f} ({fast_tick:5.1f} us "
-          "per tick, median of 5; goal >= 50)")  # fmt: skip
+          f"per tick, median of {sz.reps}; goal >= 50)")  # fmt: skip
     print(f"Python loop, compiled model:   real-time factor {slow:6.1f} ({slow_tick:5.1f} us "
-          "per tick, median of 5)")  # fmt: skip
+          f"per tick, median of {sz.reps})")  # fmt: skip
     print(f"Python loop, Pinocchio model:  real-time factor {pin:6.1f} ({pin_tick:5.1f} us "
           "per tick, one run)")  # fmt: skip
     print(f"compiled / Python loop: {fast / slow:.1f}x (goal >= 5x)")
-    tick_breakdown(robot)
+    tick_breakdown(robot, sz)
 
-    res, ctrl = closed_loop(robot, "compiled")
+    res, ctrl = closed_loop(robot, "compiled", sz)
     j = int(np.flatnonzero(res.mode >= 0)[5])
     q, v, tau = res.q[j], res.v[j], res.tau[j]
     fast, ref = BipedDynamics(robot, "compiled"), BipedDynamics(robot, "pinocchio")
@@ -182,18 +204,21 @@ def main() -> None:
         ("events, flight", lambda: fast.events(q, v, tau, FLIGHT),
          lambda: ref.events(q, v, tau, FLIGHT)),
     ]  # fmt: skip
+    few = max(1, sz.calls // 4)  # the slower calls
     for name, f_fast, f_ref in rows:
-        print(f"{name:32s} {median_us(f_fast):9.1f} {median_us(f_ref, 500):11.1f}")
+        print(f"{name:32s} {median_us(f_fast, sz.calls):9.1f} {median_us(f_ref, few):11.1f}")
     stance_ticks = int(np.sum(res.mode >= 0))
-    t_ctrl = median_us(lambda: ctrl.control(res.t[j], q, v, 0), 500)
+    t_ctrl = median_us(lambda: ctrl.control(res.t[j], q, v, 0), few)
     print(f"{'controller.control, stance':32s} {t_ctrl:9.1f}   ({stance_ticks} stance ticks)")
 
     print("\n# where the Python loop's time goes (cProfile, so slower than above)")
-    parts = breakdown(robot)
+    parts = breakdown(robot, sz)
     total = parts.pop("total")
     for name, sec in parts.items():
         print(f"{name:44s} {100 * sec / total:5.1f} %")
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--smoke", action="store_true", help="tiny sizes (every path, seconds)")
+    main(SMOKE if ap.parse_args().smoke else FULL)

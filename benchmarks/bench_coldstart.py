@@ -1,14 +1,16 @@
 """Cold-start times: the first runs in a copy of the sources with no compiled cache.
 
-Run with ``.venv/bin/python benchmarks/bench_coldstart.py [--demo]``. Copies ``src/`` into
+Run with ``.venv/bin/python benchmarks/bench_coldstart.py [--demo | --smoke]``. Copies ``src/`` into
 a temporary folder (numba caches its compiled kernels next to the sources, so the copy
 starts cold), then times each command twice in fresh processes: cold, then with the cache
 the first run filled. ``--demo`` adds ``runlab demo`` (the main job of ``make run``, about a
-minute and a half cold on a 2-core machine). Prints seconds; asserts nothing.
+minute and a half cold on a 2-core machine); ``--smoke`` times ``runlab --help`` only (no
+kernel to compile, for ``tests/test_benchmarks.py``). Prints seconds; asserts nothing.
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import shutil
 import subprocess
@@ -30,8 +32,9 @@ def timed(cmd: list[str], env: dict, cwd: str) -> float:
     return wall
 
 
-def main() -> None:
-    demo = "--demo" in sys.argv[1:]
+def main(demo: bool = False, smoke: bool = False) -> None:
+    """Print cold and warm times of each command (``demo``: and ``runlab demo``; ``smoke``:
+    ``runlab --help`` only)."""
     with tempfile.TemporaryDirectory() as tmp:
         src = Path(tmp) / "src"
         shutil.copytree(ROOT / "src", src, ignore=shutil.ignore_patterns("__pycache__"))
@@ -49,6 +52,8 @@ def main() -> None:
         ]  # fmt: skip
         if demo:
             cases.append(("runlab demo (make run)", ["demo", "--out", tmp]))
+        if smoke:
+            cases = cases[:1]
         print(f"# cold start in a fresh copy of src/ ({os.cpu_count()} cores)")
         print(f"{'command':40s} {'cold [s]':>9s} {'warm [s]':>9s}")
         for name, args in cases:
@@ -58,4 +63,8 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--demo", action="store_true", help="also time runlab demo (make run)")
+    ap.add_argument("--smoke", action="store_true", help="runlab --help only (seconds)")
+    args = ap.parse_args()
+    main(args.demo, args.smoke)

@@ -1,13 +1,15 @@
 """SLIP speed figures: return map and dead-beat step, against a solve_ivp reference.
 
-Run with ``make bench`` or ``.venv/bin/python benchmarks/bench_slip.py``. Prints medians;
-it asserts nothing. The reference is a plain ``scipy.integrate.solve_ivp`` implementation
+Run with ``make bench`` or ``.venv/bin/python benchmarks/bench_slip.py [--smoke]``
+(``--smoke``: a few calls of each, for ``tests/test_benchmarks.py``). Prints medians; it
+asserts nothing. The reference is a plain ``scipy.integrate.solve_ivp`` implementation
 of the same return map (RK45 with event location for liftoff, analytic flight), written
 here so that the ratio is measured side by side in one process.
 """
 
 from __future__ import annotations
 
+import argparse
 import math
 import os
 import statistics
@@ -56,7 +58,11 @@ def median_time(fn, n: int) -> float:
     return statistics.median(times)
 
 
-def main() -> None:
+def main(smoke: bool = False) -> None:
+    """Print the figures; ``smoke``: a few calls of each (every path, in about a second)."""
+    # Calls of return_map and of the reference, targets, dead-beat calls, unreachable ones.
+    sizes = (20, 3, 5, 10, 2) if smoke else (2000, 50, 200, 400, 20)
+    fast_n, ref_n, n_targets, db_n, n_far = sizes
     p = SlipParams.human()
     apex = ApexState(1.0, 5.0)
     d, a = 0.0, 1.187
@@ -71,8 +77,8 @@ def main() -> None:
     dh, dv = abs(nxt.height - ref[0]), abs(nxt.speed - ref[1])
     print(f"agreement            {dh:.1e} m, {dv:.1e} m/s")
 
-    t_rm = median_time(lambda: return_map(p, apex, d, a), 2000)
-    t_ref = median_time(lambda: reference_return_map(p, apex, d, a), 50)
+    t_rm = median_time(lambda: return_map(p, apex, d, a), fast_n)
+    t_ref = median_time(lambda: reference_return_map(p, apex, d, a), ref_n)
     print(f"return_map median            {t_rm * 1e6:9.1f} us")
     print(f"solve_ivp reference median   {t_ref * 1e6:9.1f} us")
     print(f"speed-up (reference / runlab) {t_ref / t_rm:8.1f} x   (goal >= 10 x)")
@@ -80,30 +86,33 @@ def main() -> None:
     # Reachable targets by construction: the next apexes of random commands.
     rng = np.random.default_rng(0)
     targets = []
-    while len(targets) < 200:
+    while len(targets) < n_targets:
         zeta, ang = rng.uniform(-0.1, 0.1), rng.uniform(1.10, 1.22)
         try:
             targets.append(return_map(p, apex, zeta * math.sqrt(p.mass * p.stiffness), ang))
         except Exception:
             continue
     it = iter(targets * 10)
-    t_db = median_time(lambda: deadbeat_step(p, apex, next(it)), 400)
-    t_db_fixed = median_time(lambda: deadbeat_step(p, apex, ApexState(1.05, 4.5)), 400)
-    print(f"deadbeat_step median (200 random reachable targets)    {t_db * 1e3:6.3f} ms")
+    t_db = median_time(lambda: deadbeat_step(p, apex, next(it)), db_n)
+    t_db_fixed = median_time(lambda: deadbeat_step(p, apex, ApexState(1.05, 4.5)), db_n)
+    print(f"deadbeat_step median ({n_targets} random reachable targets)    {t_db * 1e3:6.3f} ms")
     print(f"deadbeat_step median (1.0 m, 5 m/s -> 1.05 m, 4.5 m/s)  {t_db_fixed * 1e3:6.3f} ms"
           "   (goal < 5 ms)")
     # Unreachable targets: far from the apex; the answer is the closest command.
     far, times = [], []
-    while len(far) < 20:
+    while len(far) < n_far:
         tg = ApexState(1.0 * rng.uniform(0.5, 2.0), max(0.0, 5.0 + rng.uniform(-4.0, 4.0)))
         t0 = time.perf_counter()
         cmd = deadbeat_step(p, apex, tg, strict=False)
         if not cmd.exact:
             far.append(tg)
             times.append(time.perf_counter() - t0)
-    print(f"deadbeat_step on 20 unreachable targets: median {statistics.median(times) * 1e3:6.1f}"
-          f" ms, max {max(times) * 1e3:6.1f} ms   (goal <= 10 ms)")
+    print(f"deadbeat_step on {n_far} unreachable targets: median "
+          f"{statistics.median(times) * 1e3:6.1f} ms, max {max(times) * 1e3:6.1f} ms"
+          "   (goal <= 10 ms)")
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--smoke", action="store_true", help="tiny sizes (every path, seconds)")
+    main(ap.parse_args().smoke)

@@ -6,10 +6,12 @@ the SLIP's 2-D one (Eq. 5). Both templates are the ones embedded in runlab's bip
 on the same targets (the exact counts are printed): an apex at 0.74-0.88 m and 0.5-4 m/s, a
 target within +-2 cm and +-0.3 m/s (and, for TSLIP, a pitch error of up to +-2 deg and
 +-0.2 rad/s to correct to upright). Prints medians and return-map evaluations; asserts nothing.
+``--smoke``: 3 targets instead of 60 (``tests/test_benchmarks.py``).
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 import statistics
 import time
@@ -42,7 +44,8 @@ def timed(fn, *args, **kwargs):
     return time.perf_counter() - t0, out
 
 
-def main() -> None:
+def main(smoke: bool = False) -> None:
+    """Print the figures; ``smoke``: on 3 targets (every path, seconds)."""
     slip = SlipParams.robot()
     tslip = biped_tslip_params(PlanarBiped(BipedParams()))
     slip_deadbeat(slip, ApexState(0.8, 2.0), ApexState(0.8, 2.0))  # compile
@@ -51,7 +54,7 @@ def main() -> None:
     evals = {"slip": [], "tslip": [], "tslip_warm": []}
     exact = {"slip": 0, "tslip": 0, "tslip_warm": 0}
     t_map = {"slip": [], "tslip": []}
-    for y, v, yt, vt, th, w in cases():
+    for y, v, yt, vt, th, w in cases(3 if smoke else 60):
         t, c = timed(slip_deadbeat, slip, ApexState(y, v), ApexState(yt, vt), strict=False)
         rows["slip"].append(t)
         evals["slip"].append(c.iterations)
@@ -87,4 +90,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--smoke", action="store_true", help="tiny sizes (every path, seconds)")
+    main(ap.parse_args().smoke)
