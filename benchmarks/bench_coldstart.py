@@ -1,11 +1,11 @@
 """Cold-start times: the first runs in a copy of the sources with no compiled cache.
 
-Run with ``.venv/bin/python benchmarks/bench_coldstart.py [--demo | --smoke]``. Copies ``src/`` into
-a temporary folder (numba caches its compiled kernels next to the sources, so the copy
-starts cold), then times each command twice in fresh processes: cold, then with the cache
-the first run filled. ``--demo`` adds ``runlab demo`` (the main job of ``make run``, about a
-minute and a half cold on a 2-core machine); ``--smoke`` times ``runlab --help`` only (no
-kernel to compile, for ``tests/test_benchmarks.py``). Prints seconds; asserts nothing.
+Run with ``.venv/bin/python benchmarks/bench_coldstart.py [--demo | --smoke]``. Copies
+``src/`` into a temporary folder (numba caches its compiled kernels next to the sources, so
+the copy starts cold), then times each command twice in fresh processes: cold, then with the
+cache the first run filled. ``--demo`` adds ``runlab demo`` (the main job of ``make run``,
+about a minute and a half cold on a 2-core machine); ``--smoke`` times ``runlab --help`` only
+(no kernel to compile, for ``tests/test_benchmarks.py``). Prints seconds; asserts nothing.
 """
 
 from __future__ import annotations
