@@ -5,9 +5,9 @@ and a few calls of each, every path in seconds, for ``tests/test_benchmarks.py``
 medians; asserts nothing.
 
 - The real-time factor of ``runlab.biped.run`` on 2 m/s, apex 0.8 m, 20 strides: the
-  compiled loop (``SimOptions(engine="compiled")``, the default) side by side with the
-  Python loop (``engine="python"``) in the same process, median of 5 each; and the Python
-  loop on the Pinocchio backend once.
+  compiled loop (``SimOptions(engine="compiled")``, the default) side by side with its
+  Python twin (``engine="python"``, the reference path) in the same process, median of 5
+  each; and the reference path on the Pinocchio backend once.
 - The compiled tick broken down: the control call, one RK4 step, the event functions.
 - Per-call costs of the model on both backends.
 """
@@ -67,7 +67,8 @@ def closed_loop(robot: PlanarBiped, dynamics: str, sz: Sizes = FULL):
 
 
 def breakdown(robot: PlanarBiped, sz: Sizes = FULL) -> dict[str, float]:
-    """Share of the Python loop's time in the controller, the dynamics and the integration."""
+    """Share of the Python reference path's time (``engine="python"``: the loop's and the
+    law's functions uncompiled) in the law, the stride planning and the rest."""
     prof = cProfile.Profile()
     ctrl = default_controller(robot, [APEX] * sz.strides)
     q0, v0 = initial_state(robot, APEX)
@@ -80,18 +81,12 @@ def breakdown(robot: PlanarBiped, sz: Sizes = FULL) -> dict[str, float]:
     def cum(fn_name: str, file_part: str) -> float:
         return sum(v[3] for (f, _, n), v in st.stats.items() if n == fn_name and file_part in f)
 
-    control = cum("torque", "simulate.py")
-    terms = cum("terms", "dynamics.py")
+    law = cum("torque", "task_law.py")
     planning = cum("deadbeat_step", "deadbeat.py") + cum("simulate_step", "return_map.py")
-    integ = cum("rk4", "dynamics.py") + cum("locate", "dynamics.py") + cum("impact", "dynamics.py")
-    events = cum("events", "dynamics.py")
     return {
-        "controller (all)": control,
-        "  of which model terms": terms,
-        "integration (RK4, event location, impacts)": integ,
-        "event functions": events,
+        "the controller's law (task_law.torque, uncompiled)": law,
         "SLIP planning at liftoff (deadbeat_step)": planning,
-        "rest (logging, checks, event handling)": total - control - integ - events - planning,
+        "rest (the loop uncompiled, the compiled dynamics)": total - law - planning,
         "total": total,
     }
 
@@ -116,15 +111,15 @@ def tick_breakdown(robot: PlanarBiped, sz: Sizes = FULL) -> None:
     from numba import njit
 
     from runlab.biped import compiled_loop as cl
-    from runlab.biped import kernel
+    from runlab.biped import kernel, task_law
     from runlab.biped.dynamics import rk4_from, solve
 
     @njit
-    def control_part(n, P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab):
+    def control_part(n, prog, t, q, v, mode, tab):
         s = 0.0
         for _ in range(n):
             terms = kernel.all_terms(q, v, tab)
-            s += cl.control(P, Qc, Qt, kind, sa, ta, t_apex, t, v, mode, terms)[0][0]
+            s += task_law.torque(prog, t, q, v, mode, terms, tab)[0][0]
         return s
 
     @njit
@@ -156,10 +151,9 @@ def tick_breakdown(robot: PlanarBiped, sz: Sizes = FULL) -> None:
         q, v, tau, mode, t = res.q[j], res.v[j], res.tau[j], int(res.mode[j]), float(res.t[j])
         ctl = default_controller(robot, [APEX] * sz.strides)
         simulate(robot, ctl, *initial_state(robot, APEX), t + 1e-9)
-        P, Qc, Qt, (kind, args, t_apex) = ctl.program()
-        sa, ta = (args, cl._DUMMY_TSLIP) if kind == 0 else (cl._DUMMY_SLIP, args)
+        prog = ctl.program()
         cost = []
-        for fn, extra in ((control_part, (P, Qc, Qt, kind, sa, ta, t_apex, t, q, v, mode, tab)),
+        for fn, extra in ((control_part, (prog, t, q, v, mode, tab)),
                           (step_part, (q, v, tau, mode, tab)),
                           (event_part, (q, v, tau, mode, tab))):  # fmt: skip
             fn(10, *extra)
@@ -183,11 +177,11 @@ def main(sz: Sizes = FULL) -> None:
     pin, pin_tick = real_time_factor(robot, "python", "pinocchio", reps=1, strides=sz.strides)
     print(f"compiled loop (default):       real-time factor {fast:6.1f} ({fast_tick:5.1f} us "
           f"per tick, median of {sz.reps}; goal >= 50)")  # fmt: skip
-    print(f"Python loop, compiled model:   real-time factor {slow:6.1f} ({slow_tick:5.1f} us "
+    print(f"Python reference path:         real-time factor {slow:6.1f} ({slow_tick:5.1f} us "
           f"per tick, median of {sz.reps})")  # fmt: skip
-    print(f"Python loop, Pinocchio model:  real-time factor {pin:6.1f} ({pin_tick:5.1f} us "
+    print(f"reference path, Pinocchio:     real-time factor {pin:6.1f} ({pin_tick:5.1f} us "
           "per tick, one run)")  # fmt: skip
-    print(f"compiled / Python loop: {fast / slow:.1f}x (goal >= 5x)")
+    print(f"compiled / Python reference path: {fast / slow:.1f}x")
     tick_breakdown(robot, sz)
 
     res, ctrl = closed_loop(robot, "compiled", sz)
@@ -196,7 +190,8 @@ def main(sz: Sizes = FULL) -> None:
     fast, ref = BipedDynamics(robot, "compiled"), BipedDynamics(robot, "pinocchio")
     print("\n# per call, median [us]            compiled   pinocchio")
     rows = [
-        ("model terms (controller)", lambda: ctrl._terms(q, v), lambda: robot.terms(q, v)),
+        ("model terms (controller)", lambda: ctrl._terms(q, v, ctrl._model),
+         lambda: robot.terms(q, v)),
         ("constrained acceleration", lambda: fast.accel(q, v, tau, 0),
          lambda: ref.accel(q, v, tau, 0)),
         ("one RK4 step", lambda: fast.rk4(q, v, 1e-3, tau, 0), lambda: ref.rk4(q, v, 1e-3, tau, 0)),
@@ -211,7 +206,7 @@ def main(sz: Sizes = FULL) -> None:
     t_ctrl = median_us(lambda: ctrl.control(res.t[j], q, v, 0), few)
     print(f"{'controller.control, stance':32s} {t_ctrl:9.1f}   ({stance_ticks} stance ticks)")
 
-    print("\n# where the Python loop's time goes (cProfile, so slower than above)")
+    print("\n# where the Python reference path's time goes (cProfile, so slower than above)")
     parts = breakdown(robot, sz)
     total = parts.pop("total")
     for name, sec in parts.items():

@@ -28,8 +28,8 @@ SCRIPTS = sorted(p.name for p in BENCHMARKS.glob("bench_*.py"))
 PRINTS = {
     "bench_animate.py": ("speed-up per simulated second:",),
     "bench_bid.py": ("compiled kernel: median", "closed loop at 1 ms, compiled loop:"),
-    "bench_biped.py": ("compiled / Python loop:", "compiled tick, stance:",
-                       "where the Python loop's time goes"),
+    "bench_biped.py": ("compiled / Python reference path:", "compiled tick, stance:",
+                       "where the Python reference path's time goes"),
     "bench_coldstart.py": ("runlab --help",),
     "bench_fast_path.py": ("holds", "biped tick / plant step", "MuJoCo loop overhead"),
     "bench_slip.py": ("speed-up (reference / runlab)", "unreachable targets: median"),
