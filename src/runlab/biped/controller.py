@@ -298,7 +298,14 @@ class SlipEmbeddingController:
         self._program = None
 
     def notify(self, event: str, t: float, q: np.ndarray, v: np.ndarray, leg: int) -> None:
-        """React to a contact event (``"touchdown"`` or ``"liftoff"`` of ``leg``)."""
+        """React to a contact event (``"touchdown"`` or ``"liftoff"`` of ``leg``).
+
+        ``"apex"`` (a loop's located apex, ``leg = -1``) changes nothing: the apex decision
+        (the foot placement of Sec. IV-B) is taken at the plan's apex instant, at the first
+        control call after it (:meth:`decide`), so it does not depend on how a loop finds
+        apexes (located in a step by runlab's plant, interpolated between ticks by MuJoCo's
+        loop, or not at all).
+        """
         r = self.robot
         if event == "touchdown":
             if leg != self.primary:

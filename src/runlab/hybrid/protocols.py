@@ -53,7 +53,9 @@ class Controller(Protocol):
     ``start`` is called once at the initial state, with a ``record(kind, value)`` callable
     through which the controller reports its decisions (the simulator stores them);
     ``control`` at every tick with the contact ``mode`` (-1 flight, else the stance leg);
-    ``notify`` at contact events (``"touchdown"``, ``"liftoff"``, ``"apex"``).
+    ``notify`` at contact events (``"touchdown"``, ``"liftoff"``) and at a located apex
+    (``"apex"``, ``leg = -1``; a controller may take no action on it). The state a loop
+    passes is what the robot measures (:mod:`runlab.biped.sensing`), never more.
     """
 
     def start(self, t: float, q: np.ndarray, v: np.ndarray,
