@@ -11,7 +11,8 @@ ratio next to its target and whether it holds; it asserts nothing (these are mea
   push, and of a TSLIP-VPPC run, over that of the plain momentum run (target >= 0.5).
 - Biped tick: the plain run's loop time per tick over the plant's own step (one RK4 step
   with the model terms, ``BipedDynamics.rk4``, no controller) replayed over the same ticks
-  (target <= 2), with a breakdown.
+  (target <= 2), with a breakdown; the tick whole (wall time per tick, the controller's
+  decisions in Python included) and the loop's own (time inside the compiled loop).
 - MuJoCo plant: the loop's own time (everything but ``mj_step``) over the time spent in
   ``mj_step``, which is timed by replaying the run's torques on a fresh copy of the same
   model, step for step (the same trajectory, checked) (target < 1).
@@ -299,6 +300,29 @@ def controller_share_us(robot: PlanarBiped, strides: int,
     return {"tick": r.sim.wall_time_s / ticks * 1e6, "control": spent[0] / ticks * 1e6}
 
 
+def loop_share_us(robot: PlanarBiped, strides: int) -> dict[str, float]:
+    """Time per tick [us] of the plain run, and the part of it inside the compiled loop
+    (:func:`runlab.biped.compiled_loop._segment`, timed by wrapping it: one extra run); the
+    rest is the controller's decisions in Python (planning, contact events, the apex
+    update) and the driver."""
+    from runlab.biped import compiled_loop
+
+    segment, spent = compiled_loop._segment, [0.0]
+
+    def timed(*args):
+        t0 = time.perf_counter()
+        segment(*args)
+        spent[0] += time.perf_counter() - t0
+
+    compiled_loop._segment = timed
+    try:
+        r = biped.run(robot, [APEX] * strides)
+    finally:
+        compiled_loop._segment = segment
+    ticks = len(r.sim.t) - 1
+    return {"tick": r.sim.wall_time_s / ticks * 1e6, "loop": spent[0] / ticks * 1e6}
+
+
 # ------------------------------------------------------------------------------ MuJoCo
 def mj_step_seconds(robot: PlanarBiped, run: biped.BipedRun,
                     opt: SimOptions) -> tuple[float, float]:  # fmt: skip
@@ -373,9 +397,10 @@ def bid_steps_per_s(sz: Sizes) -> dict[str, dict]:
 
 
 # ------------------------------------------------------------------------------ report
-def biped_ratios(rtf: dict, plant: dict) -> list[Ratio]:
+def biped_ratios(rtf: dict, plant: dict, py: dict) -> list[Ratio]:
     """The RTF ratios over the plain run, and the tick over the plant's step (as called from
-    Python, the issue's measure, and inside a compiled loop, the stricter one)."""
+    Python, the issue's measure, and inside a compiled loop, the stricter one); the tick
+    whole (the run's wall time per tick) and the loop's own (the decisions left out)."""
     base = rtf["plain"]["rtf"]
     out = [Ratio(f"biped RTF, {k} / plain", v["rtf"] / base, RTF_TARGET, True,
                  note="FELL" if v["fell"] else "")
@@ -385,11 +410,16 @@ def biped_ratios(rtf: dict, plant: dict) -> list[Ratio]:
                      TICK_TARGET, False))  # fmt: skip
     out.append(Ratio("biped tick / plant step (RK4 in a compiled loop)",
                      tick / plant["rk4_kernel"], TICK_TARGET, False))  # fmt: skip
+    loop = py["loop"] * tick / py["tick"]  # the loop's share of this run's tick
+    out.append(Ratio("biped loop tick / plant step (BipedDynamics.rk4)", loop / plant["rk4"],
+                     TICK_TARGET, False))  # fmt: skip
+    out.append(Ratio("biped loop tick / plant step (RK4 in a compiled loop)",
+                     loop / plant["rk4_kernel"], TICK_TARGET, False))  # fmt: skip
     return out
 
 
 def print_breakdown(rtf: dict, plant: dict, py: dict) -> None:
-    """Where the plain run's tick goes, and the Python loop's controller."""
+    """Where the plain run's tick goes: the plant, the events, the loop, the decisions."""
     tick = rtf["plain"]["tick_us"]
     rest = tick - plant["rk4_kernel"] - plant["events_kernel"]
     rows = [
@@ -402,8 +432,10 @@ def print_breakdown(rtf: dict, plant: dict, py: dict) -> None:
         ("event functions, in a compiled loop", plant["events_kernel"], ""),
         ("rest: controller law, event location, planning, logs", rest,
          "(tick - RK4 - events)"),
-        ("Python loop tick, noise run", py["tick"], ""),
-        ("  of which controller.control (task-space law, Python)", py["control"], ""),
+        ("the loop's own tick (in the compiled loop)", py["loop"] * tick / py["tick"],
+         f"({100 * py['loop'] / py['tick']:.0f} % of the tick)"),
+        ("the controller's decisions in Python, per tick", (1 - py["loop"] / py["tick"]) * tick,
+         "(planning, events, apex update)"),
     ]  # fmt: skip
     print(f"\n# biped tick, plain run ({rtf['plain']['ticks']} ticks), us per tick, at the "
           "run's own states, torques and modes")  # fmt: skip
@@ -429,10 +461,10 @@ def measure(sz: Sizes) -> tuple[dict, list[Ratio]]:
           f"2 m/s, BID {sz.bid_duration:g} s at 1 m/s")  # fmt: skip
     rtf = real_time_factors(robot, sz)
     plant = plant_breakdown(robot, rtf["plain"]["run"], SimOptions().dt, sz)
-    py = controller_share_us(robot, sz.strides, SimOptions(**NOISE))
+    py = loop_share_us(robot, sz.strides)
     mj = mujoco_overhead(robot, sz)
     bid = bid_steps_per_s(sz)
-    ratios = biped_ratios(rtf, plant)
+    ratios = biped_ratios(rtf, plant, py)
     ratios.append(Ratio("MuJoCo loop overhead / mj_step", mj["overhead_s"] / mj["mj_step_s"],
                         MUJOCO_TARGET, False, strict=True,
                         note="FELL" if mj["fell"] else ""))  # fmt: skip
@@ -443,7 +475,7 @@ def measure(sz: Sizes) -> tuple[dict, list[Ratio]]:
     for v in rtf.values():
         del v["run"]
     figures = {"pinned": pinned, "load_average": load, "sizes": dataclasses.asdict(sz),
-               "biped": rtf, "plant_us": plant, "python_loop_us": py, "mujoco": mj, "bid": bid,
+               "biped": rtf, "plant_us": plant, "loop_us": py, "mujoco": mj, "bid": bid,
                "ratios": [{**dataclasses.asdict(r), "holds": r.holds} for r in ratios]}
     return figures, ratios
 
@@ -453,7 +485,7 @@ def report(res: dict, ratios: list[Ratio]) -> None:
     print(f"\n{'biped run':14s} {'RTF':>8s} {'us/tick':>8s}")
     for k, v in res["biped"].items():
         print(f"{k:14s} {v['rtf']:8.1f} {v['tick_us']:8.1f} {'FELL' if v['fell'] else ''}")
-    print_breakdown(res["biped"], res["plant_us"], res["python_loop_us"])
+    print_breakdown(res["biped"], res["plant_us"], res["loop_us"])
     mj = res["mujoco"]
     print(f"\n# MuJoCo plant: {mj['ticks']} ticks of {mj['mj_steps_per_tick']} mj_step: loop "
           f"{mj['loop_s']:.3f} s, in mj_step {mj['mj_step_s']:.3f} s (replayed; largest state "
