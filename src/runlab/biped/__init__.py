@@ -7,7 +7,13 @@ its compiled twin :mod:`~runlab.biped.kernel`, the equations of motion
 :mod:`~runlab.biped.trunk`) and the task-space controller
 (:mod:`~runlab.biped.controller`), which import none of what follows; the plant
 :mod:`~runlab.biped.dynamics` (RK4, events); the simulator (:mod:`~runlab.biped.simulate`);
-and :func:`run`, the closed loop.
+and :func:`run`, the closed loop. The MuJoCo plant (:mod:`~runlab.biped.mujoco_plant`) is
+built from what a MuJoCo loop of one's own needs besides the physics: the model
+(:mod:`~runlab.biped.mjcf`), the map of its data to runlab's state, feet and foot forces
+(:mod:`~runlab.biped.mujoco_map`), the debounced foot switch
+(:mod:`~runlab.biped.foot_switch`), the apex seen at ticks
+(:mod:`~runlab.biped.apex_detector`) and the contact-aided stance velocity
+(:mod:`~runlab.biped.contact_aided`).
 """
 
 
@@ -31,6 +37,15 @@ _EXPORTS = {
     "BipedResult": "runlab.biped.result",
     "SimOptions": "runlab.biped.options",
     "simulate": "runlab.biped.simulate",
+    "MujocoParams": "runlab.biped.mjcf",
+    "mjcf_xml": "runlab.biped.mjcf",
+    "MujocoBiped": "runlab.biped.mujoco_plant",
+    "MujocoMap": "runlab.biped.mujoco_map",
+    "coordinate_map": "runlab.biped.mujoco_map",
+    "knee_angles": "runlab.biped.mujoco_map",
+    "FootSwitch": "runlab.biped.foot_switch",
+    "ApexDetector": "runlab.biped.apex_detector",
+    "ContactAidedVelocity": "runlab.biped.contact_aided",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 

@@ -35,11 +35,16 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+import pinocchio as pin
 
-from runlab.biped.coordinates import A1, A2, B1, B2, NQ, TH, X, Y
-from runlab.biped.dynamics import FLIGHT, BipedDynamics
-from runlab.biped.mjcf import JOINTS, MujocoParams, mjcf_xml
-from runlab.biped.model import LEG_JOINTS, PlanarBiped, check_state
+from runlab.biped.apex_detector import ApexDetector
+from runlab.biped.contact_aided import ContactAidedVelocity
+from runlab.biped.coordinates import NQ
+from runlab.biped.equations import FLIGHT
+from runlab.biped.foot_switch import FootSwitch
+from runlab.biped.mjcf import MujocoParams, mjcf_xml
+from runlab.biped.model import PlanarBiped, check_state
+from runlab.biped.mujoco_map import MujocoMap, coordinate_map  # noqa: F401 (re-exported)
 from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
 from runlab.biped.result import (
@@ -54,10 +59,6 @@ from runlab.biped.sensing import Sensing
 from runlab.errors import InvalidParameter, StepFailure
 from runlab.hybrid.failure import Failure
 from runlab.hybrid.protocols import Controller
-
-#: runlab's coordinate of each MuJoCo joint that is one of them (the knees are not).
-_OWN = {"x": X, "z": Y, "pitch": TH, "a1": A1, "b1": B1, "a2": A2, "b2": B2}
-
 
 #: MuJoCo's warnings (its C code would print them on stdout, into a ``--json`` output),
 #: counted by message; :func:`simulate_mujoco` records a run's own.
@@ -74,22 +75,6 @@ def _mujoco():
     if mujoco.get_mju_user_warning() is not _warn:
         mujoco.set_mju_user_warning(_warn)
     return mujoco
-
-
-def coordinate_map(model: Any) -> np.ndarray:
-    """``G`` (11, 7) with MuJoCo's ``qpos = G q`` (and ``qvel = G v``) for runlab's ``q``.
-
-    The knee of link A turns by ``b - a`` relative to A, the knee of B by ``a - b``
-    (:mod:`runlab.biped.model`); MuJoCo's joint order is read from the model.
-    """
-    G = np.zeros((model.nq, NQ))
-    adr = {n: int(model.joint(n).qposadr[0]) for n in JOINTS}
-    for name, col in _OWN.items():
-        G[adr[name], col] = 1.0
-    for i, (ia, ib) in enumerate(LEG_JOINTS, start=1):
-        G[adr[f"knee_a{i}"], ib], G[adr[f"knee_a{i}"], ia] = 1.0, -1.0
-        G[adr[f"knee_b{i}"], ia], G[adr[f"knee_b{i}"], ib] = 1.0, -1.0
-    return G
 
 
 class MujocoBiped:
@@ -110,8 +95,11 @@ class MujocoBiped:
     ----------
     model, data
         MuJoCo's ``MjModel`` and ``MjData``.
+    map : MujocoMap
+        runlab's state, feet and foot forces read from ``data``
+        (:class:`~runlab.biped.mujoco_map.MujocoMap`).
     G : ndarray (11, 7)
-        The coordinate map (:func:`coordinate_map`).
+        The coordinate map (:func:`~runlab.biped.mujoco_map.coordinate_map`).
     xml : str
         The MJCF it was built from.
     """
@@ -119,45 +107,40 @@ class MujocoBiped:
     def __init__(self, params: BipedParams | None = None, settings: MujocoParams | None = None,
                  *, friction: float = 1.0, ground_step: tuple[float, float] = (0.0, 0.0),
                  ) -> None:  # fmt: skip
-        mj = _mujoco()
+        self._mj = mj = _mujoco()
         self.params = params or BipedParams()
         self.settings = settings or MujocoParams()
         self.xml = mjcf_xml(self.params, self.settings, friction=friction,
                             ground_step=ground_step)  # fmt: skip
         self.model = mj.MjModel.from_xml_string(self.xml)
         self.data = mj.MjData(self.model)
-        self.G = coordinate_map(self.model)
-        self._own = np.array([int(self.model.joint(n).qposadr[0]) for n in
-                              ("x", "z", "pitch", "a1", "b1", "a2", "b2")])  # fmt: skip
-        self._feet = [int(self.model.geom(f"foot{i}").id) for i in (1, 2)]
-        site = self.model.site
-        self._sites = [(int(site(f"foot_a{i}").id), int(site(f"foot_b{i}").id)) for i in (1, 2)]
-        self._x_dof = int(self.model.joint("x").dofadr[0])
-        self._force6 = np.zeros(6)
+        self.map = MujocoMap(self.model)
+        self.G = self.map.G
+        self._badqacc = int(mj.mjtWarning.mjWARN_BADQACC)
 
     # ----------------------------------------------------------------- coordinates
     def to_mujoco(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """MuJoCo's ``qpos, qvel`` (11,) of runlab's state (the loop closed)."""
-        return self.G @ q, self.G @ v
+        return self.map.to_mujoco(q, v)
 
     def from_mujoco(self, qpos: np.ndarray, qvel: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """runlab's ``q, v`` (7,): the root and the four hip joints (the knees follow)."""
-        return qpos[self._own].copy(), qvel[self._own].copy()
+        return self.map.from_mujoco(qpos, qvel)
 
     def set_state(self, q: np.ndarray, v: np.ndarray) -> None:
         """Put MuJoCo in runlab's state ``(q, v)`` and recompute its derived quantities."""
         q, v = check_state("q", q), check_state("v", v)
         self.data.qpos[:], self.data.qvel[:] = self.to_mujoco(q, v)
-        _mujoco().mj_forward(self.model, self.data)
+        self._mj.mj_forward(self.model, self.data)
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """runlab's ``q, v`` now."""
-        return self.from_mujoco(self.data.qpos, self.data.qvel)
+        return self.map.state(self.data)
 
     # ----------------------------------------------------------------- dynamics
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """MuJoCo's mass matrix mapped to runlab's coordinates, ``G^T M_mj G`` (7, 7)."""
-        mj = _mujoco()
+        mj = self._mj
         self.set_state(q, np.zeros(NQ))
         M = np.zeros((self.model.nv, self.model.nv))
         try:
@@ -174,50 +157,37 @@ class MujocoBiped:
 
     def loop_error(self) -> float:
         """Largest distance between the two lower links' ends of a leg now [m]."""
-        x = self.data.site_xpos
-        return max(float(np.linalg.norm(x[a] - x[b])) for a, b in self._sites)
+        return self.map.loop_error(self.data)
 
     def feet(self) -> np.ndarray:
         """Foot positions (2, 2) in runlab's plane (x, height) [m]."""
-        x = self.data.site_xpos
-        return np.array([[x[a][0], x[a][2]] for a, _ in self._sites])
+        return self.map.feet(self.data)
 
-    def contacts(self) -> tuple[np.ndarray, np.ndarray, float]:
+    def contacts(self) -> tuple[np.ndarray, float]:
         """Each foot's ground force (2, 2) [N] in the plane (zero without contact), and the
         deepest penetration [m] of a loaded foot."""
-        mj = _mujoco()
-        force = np.zeros((2, 2))
-        depth = 0.0
-        d = self.data
-        for k in range(d.ncon):
-            c = d.contact[k]
-            for leg, g in enumerate(self._feet):
-                if g in (c.geom1, c.geom2):
-                    mj.mj_contactForce(self.model, d, k, self._force6)
-                    # Contact frame: rows of c.frame are the normal and two tangents; the
-                    # force acts on geom2 (the foot when the foot is geom2).
-                    f = self._force6[:3] @ c.frame.reshape(3, 3)
-                    sign = 1.0 if c.geom2 == g else -1.0
-                    force[leg] += sign * f[[0, 2]]
-                    if self._force6[0] > 0.0:
-                        depth = max(depth, -float(c.dist))
-        return force, depth
+        return self.map.foot_forces(self.data)
 
     def step(self, tau: np.ndarray, n: int, push_force: float = 0.0) -> None:
         """Hold the hip torques ``tau`` (4,) [N m] (and a horizontal force on the hip [N])
         for ``n`` MuJoCo steps."""
-        mj = _mujoco()
-        self.data.ctrl[:] = tau
-        self.data.qfrc_applied[:] = 0.0
+        d = self.data
+        d.ctrl[:] = tau
+        d.qfrc_applied[:] = 0.0
         # The hip is the trunk body's origin, moved only by the x slide: J^T e_x = e_x.
-        self.data.qfrc_applied[self._x_dof] = push_force
-        for _ in range(n):
-            mj.mj_step(self.model, self.data)
+        d.qfrc_applied[self.map.x_dof] = push_force
+        self._mj.mj_step(self.model, d, n)
 
     def unstable(self) -> bool:
         """Whether MuJoCo reported a bad acceleration (a diverging simulation)."""
-        mj = _mujoco()
-        return bool(self.data.warning[mj.mjtWarning.mjWARN_BADQACC].number > 0)
+        return bool(self.data.warning[self._badqacc].number > 0)
+
+
+def _com_state(robot: PlanarBiped, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]:
+    """``robot.com(q)`` and ``robot.com_velocity(q, v)[1]`` (the same numbers) from one
+    Pinocchio pass, unchecked: the loop's states come from MuJoCo and are checked there."""
+    pin.centerOfMass(robot.model, robot.data, robot.G @ q, robot.G @ v)
+    return robot.data.com[0][:2].copy(), float(robot.data.vcom[0][1])
 
 
 def _ticks(opt: SimOptions, settings: MujocoParams) -> int:
@@ -275,14 +245,15 @@ def simulate_mujoco(
     ground = (opt.ground_step_x, opt.ground_step_height)
     plant = MujocoBiped(robot.params, settings, friction=opt.friction, ground_step=ground)
     plant.set_state(q, v)
-    rigid = BipedDynamics(robot)  # the controller's velocity estimate in stance
+    data, read = plant.data, plant.map
+    switch, apexes = FootSwitch(settings), ApexDetector()
+    aided = ContactAidedVelocity(robot, settings.contact_aided)
     act = opt.actuators.as_array()
     res = new_result(robot, t_end, opt.dt)
     T, Q, V, TAU, F, MODE = res.t, res.q, res.v, res.tau, res.force, res.mode
     res.plant = "mujoco"
     res.engine, res.engine_reason = "mujoco", "plant='mujoco': MuJoCo steps the robot"
     mode, t, n = FLIGHT, 0.0, 0
-    foot_anchor, t_landed, unloaded = None, 0.0, 0
     log = ControlLog(controller)
     sensor = Sensing(opt, len(res.t))
     wall0 = time.perf_counter()
@@ -306,54 +277,40 @@ def simulate_mujoco(
     except StepFailure as err:
         fail(err.reason, str(err), t)
     pushed = opt.push_impulse == 0.0
-    prev: tuple[float, np.ndarray, np.ndarray, float] | None = None
+    q, v = plant.state()
     while res.failure is None and t < t_end - 1e-12:
-        q, v = plant.state()
-        forces, depth = plant.contacts()
+        forces, depth = read.foot_forces(data)
         res.max_penetration = max(res.max_penetration, depth)
-        res.max_loop_error = max(res.max_loop_error, plant.loop_error())
-        loaded = [leg for leg in (0, 1) if forces[leg][1] > 0.0]
-        vz = float(robot.com_velocity(q, v)[1])
-        if mode == FLIGHT and prev is not None and prev[3] > 0.0 >= vz:
-            t0, q0_, v0_, vz0 = prev
-            s = vz0 / (vz0 - vz)
-            qa, va = q0_ + s * (q - q0_), v0_ + s * (v - v0_)
-            ta = t0 + s * (t - t0)
+        res.max_loop_error = max(res.max_loop_error, read.loop_error(data))
+        com, vz = _com_state(robot, q, v)
+        load = forces[:, 1]
+        was = mode
+        contact = switch.update(t, load, read.feet(data))
+        mode = switch.mode
+        apex = apexes.update(t, q, v, vz, mode == FLIGHT)
+        if apex is not None:
+            ta, qa, va = apex
             res.apexes.append({"t": ta, "q": qa, "v": va, "com": robot.com(qa),
                                "vcom": robot.com_velocity(qa, va)})  # fmt: skip
             event("apex", ta, -1)
-        if mode == FLIGHT:
-            if loaded:
-                leg = max(loaded, key=lambda k: forces[k][1])
-                mode = leg
-                foot_anchor, t_landed, unloaded = plant.feet()[leg], t, 0
-                event("touchdown", t, leg)
-        else:
-            unloaded = 0 if mode in loaded else unloaded + 1
-            settled = t >= t_landed + settings.landing_window - 1e-12
-            lifted = plant.feet()[mode][1] > foot_anchor[1] + settings.liftoff_clearance
-            if unloaded and (lifted or (settled and unloaded >= settings.liftoff_ticks)):
-                event("liftoff", t, mode)
-                mode, foot_anchor = FLIGHT, None
-        if res.failure is None and mode != FLIGHT and any(k != mode for k in loaded):
+        if contact is not None:
+            event(contact, t, mode if contact == "touchdown" else was)
+        if res.failure is None and switch.swing_loaded(load):
             fail("swing_strike", f"swing foot {1 - mode} hit the ground in stance", t)
         if res.failure is not None:
             break
-        prev = (t, q, v, vz) if mode == FLIGHT else None
         T[n], Q[n], V[n], MODE[n] = t, q, v, mode
         if mode != FLIGHT:
             F[n] = forces[mode]
         sensor.tick(q, v)
         qm, vm = sensor.seen(q, v)
-        if mode != FLIGHT and settings.contact_aided:
-            vm = rigid.impact(qm, vm, mode)
-        tau = checked_torque(controller, t, qm, vm, mode, fail)
+        tau = checked_torque(controller, t, qm, aided.velocity(qm, vm, mode), mode, fail)
         if tau is None:
             break
         if opt.actuators.enabled:
             tau = tau.copy()
             saturate(tau, v, act)
-        log.add(t, mode, robot.com(q))
+        log.add(t, mode, com)
         TAU[n] = tau
         n += 1
         push = 0.0
@@ -368,8 +325,10 @@ def simulate_mujoco(
         if not math.isfinite(float(q.sum() + v.sum())) or plant.unstable():
             fail("non_finite_state", "MuJoCo's state diverged", t)
             break
-        if foot_anchor is not None:
-            drift = float(np.linalg.norm(plant.feet()[mode] - foot_anchor))
+        if switch.anchor is not None:
+            slip = read.feet(data)[mode] - switch.anchor
+            # np.linalg.norm's sqrt(d . d), without its call.
+            drift = math.sqrt(float(slip.dot(slip)))
             res.max_constraint_drift = max(res.max_constraint_drift, drift)
         bad = pose_failure(q, opt)  # MuJoCo's contacts keep the feet up: no gap check
         if bad is not None:
