@@ -29,14 +29,14 @@ run: $(VENV)/.installed
 	@echo "open $(CURDIR)/results/report/index.html"
 
 test: $(VENV)/.installed-dev
-	$(VENV)/bin/ruff check src tests benchmarks tools
+	$(VENV)/bin/ruff check src tests benchmarks tools examples
 	$(PY) -m pytest
 
 test-all: $(VENV)/.installed-dev
 	$(PY) -m pytest -m ''
 
 lint: $(VENV)/.installed-dev
-	$(VENV)/bin/ruff check src tests benchmarks tools
+	$(VENV)/bin/ruff check src tests benchmarks tools examples
 
 bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_slip.py
@@ -44,6 +44,7 @@ bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_bid.py
 	$(PY) benchmarks/bench_templates.py
 	$(PY) benchmarks/bench_coldstart.py
+	$(PY) benchmarks/bench_mujoco.py
 	$(PY) benchmarks/bench_world.py
 
 clean:

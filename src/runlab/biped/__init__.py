@@ -44,6 +44,7 @@ _EXPORTS = {
     "coordinate_map": "runlab.biped.mujoco_map",
     "knee_angles": "runlab.biped.mujoco_map",
     "FootSwitch": "runlab.biped.foot_switch",
+    "FLIGHT": "runlab.biped.equations",
     "ApexDetector": "runlab.biped.apex_detector",
     "ContactAidedVelocity": "runlab.biped.contact_aided",
 }

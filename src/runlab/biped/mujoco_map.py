@@ -114,17 +114,22 @@ class MujocoMap:
         if ncon == 0:
             return force, depth
         con = data.contact
-        g1, g2, frames, dist = con.geom1, con.geom2, con.frame, con.dist
+        geoms, frames, dist = con.geom, con.frame, con.dist
         f6 = self._force6
         for k in range(ncon):
+            g1, g2 = geoms[k]
             for leg, g in enumerate(self._geoms):
-                if g == g1[k] or g == g2[k]:
+                if g == g1 or g == g2:
                     self._contact_force(self._model, data, k, f6)
                     # Contact frame: rows of frame are the normal and two tangents; the force
                     # acts on geom2 (the foot when the foot is geom2).
                     f = f6[:3] @ frames[k].reshape(3, 3)
-                    sign = 1.0 if g2[k] == g else -1.0
-                    force[leg] += sign * f[[0, 2]]
+                    if g2 == g:
+                        force[leg, 0] += f[0]
+                        force[leg, 1] += f[2]
+                    else:
+                        force[leg, 0] -= f[0]
+                        force[leg, 1] -= f[2]
                     if f6[0] > 0.0:
                         depth = max(depth, -float(dist[k]))
         return force, depth

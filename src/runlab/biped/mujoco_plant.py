@@ -117,6 +117,7 @@ class MujocoBiped:
         self.map = MujocoMap(self.model)
         self.G = self.map.G
         self._badqacc = int(mj.mjtWarning.mjWARN_BADQACC)
+        self._pushing = True  # until step has cleared qfrc_applied once
 
     # ----------------------------------------------------------------- coordinates
     def to_mujoco(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -173,9 +174,11 @@ class MujocoBiped:
         for ``n`` MuJoCo steps."""
         d = self.data
         d.ctrl[:] = tau
-        d.qfrc_applied[:] = 0.0
-        # The hip is the trunk body's origin, moved only by the x slide: J^T e_x = e_x.
-        d.qfrc_applied[self.map.x_dof] = push_force
+        if push_force or self._pushing:  # qfrc_applied is otherwise zero: left alone
+            d.qfrc_applied[:] = 0.0
+            # The hip is the trunk body's origin, moved only by the x slide: J^T e_x = e_x.
+            d.qfrc_applied[self.map.x_dof] = push_force
+            self._pushing = bool(push_force)
         self._mj.mj_step(self.model, d, n)
 
     def unstable(self) -> bool:
@@ -186,8 +189,8 @@ class MujocoBiped:
 def _com_state(robot: PlanarBiped, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]:
     """``robot.com(q)`` and ``robot.com_velocity(q, v)[1]`` (the same numbers) from one
     Pinocchio pass, unchecked: the loop's states come from MuJoCo and are checked there."""
-    pin.centerOfMass(robot.model, robot.data, robot.G @ q, robot.G @ v)
-    return robot.data.com[0][:2].copy(), float(robot.data.vcom[0][1])
+    com = pin.centerOfMass(robot.model, robot.data, robot.G @ q, robot.G @ v)
+    return com[:2].copy(), float(robot.data.vcom[0][1])
 
 
 def _ticks(opt: SimOptions, settings: MujocoParams) -> int:
