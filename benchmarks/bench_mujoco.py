@@ -1,7 +1,8 @@
 """The MuJoCo loop's own overhead against MuJoCo's stepping, side by side in one process.
 
-Run with ``.venv/bin/python benchmarks/bench_mujoco.py [--smoke]``. Prints medians; asserts
-nothing (``--smoke``: one stride, one repetition, to check that it runs).
+Run with ``.venv/bin/python benchmarks/bench_mujoco.py [--smoke]``. Prints the best of a
+few repetitions (the least disturbed by other processes); asserts nothing (``--smoke``: one
+stride, one repetition, to check that it runs).
 
 - **Loop:** the wall time of ``runlab.biped.run(..., SimOptions(plant="mujoco"))``'s loop
   (``BipedResult.wall_time_s``: every tick, without building the model), 2 m/s at a 1 m apex.
@@ -9,15 +10,14 @@ nothing (``--smoke``: one stride, one repetition, to check that it runs).
   that run held, tick by tick: the very same trajectory (checked: the final state is the
   loop's, bit for bit), so the same contacts and the same solver work; only the ``mj_step``
   calls are timed.
-- **Overhead** = loop - mj_step: reading the state and the contacts, the foot switch, the
-  controller, the checks and the logging; and the controller's share of it
-  (its calls timed in a run of their own; the planning at events included).
+- **Overhead** = loop - mj_step: the controller (its calls timed in a run of their own, the
+  planning at events included) and the loop's own work: reading the state and the contacts,
+  the foot switch, the apex, the contact-aided velocity, the checks and the logging.
 """
 
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
 import mujoco
@@ -86,23 +86,26 @@ def main() -> None:
     strides, reps = (1, 1) if a.smoke else (a.strides, a.reps)
     robot = PlanarBiped()
     loop(robot, 1)  # compile
-    walls, steps = [], []
+    walls, steps, ctrls = [], [], []
     for _ in range(reps):
         sim = loop(robot, strides)
         walls.append(sim.wall_time_s)
         steps.append(mj_step_alone(robot, sim))
+        ctrls.append(controller_time(robot, strides))
     ticks = len(sim.t) - 1
-    wall, step = statistics.median(walls), statistics.median(steps)
-    ctrl = controller_time(robot, strides)
+    wall, step, ctrl = min(walls), min(steps), min(ctrls)
+    own = wall - step - ctrl
     us = 1e6 / ticks
     print(f"MuJoCo loop, {strides} strides, {ticks} ticks of 1 ms ({sim.t[-1]:.2f} s simulated),"
-          f" median of {reps}:")
-    print(f"  loop           {wall:7.3f} s  {wall * us:6.1f} us/tick  "
-          f"real-time factor {sim.t[-1] / wall:5.2f}")
-    print(f"  mj_step alone  {step:7.3f} s  {step * us:6.1f} us/tick")
-    print(f"  overhead       {wall - step:7.3f} s  {(wall - step) * us:6.1f} us/tick  "
-          f"(of which the controller {ctrl * us:5.1f} us/tick)")
-    print(f"  overhead / mj_step = {(wall - step) / step:.2f}")
+          f" best of {reps}:")
+    print(f"  loop            {wall:7.3f} s  {wall * us:6.1f} us/tick  "
+          f"(real-time factor {sim.t[-1] / wall:.2f})")
+    print(f"  mj_step alone   {step:7.3f} s  {step * us:6.1f} us/tick")
+    print(f"  overhead        {wall - step:7.3f} s  {(wall - step) * us:6.1f} us/tick")
+    print(f"    controller    {ctrl:7.3f} s  {ctrl * us:6.1f} us/tick")
+    print(f"    loop's own    {own:7.3f} s  {own * us:6.1f} us/tick")
+    print(f"  overhead / mj_step = {(wall - step) / step:.2f}; "
+          f"the loop's own / mj_step = {own / step:.2f}")
 
 
 if __name__ == "__main__":

@@ -81,8 +81,7 @@ class MujocoMap:
         self._geoms = tuple(int(model.geom(f"foot{i}").id) for i in (1, 2))
         site = model.site
         self._a = np.array([int(site(f"foot_a{i}").id) for i in (1, 2)])
-        self._b = np.array([int(site(f"foot_b{i}").id) for i in (1, 2)])
-        self._plane = np.ix_(self._a, [0, 2])
+        self._ab = np.concatenate([self._a, [int(site(f"foot_b{i}").id) for i in (1, 2)]])
         self._force6 = np.zeros(6)
         self._contact_force = mujoco.mj_contactForce
 
@@ -103,7 +102,7 @@ class MujocoMap:
     def feet(self, data: Any) -> np.ndarray:
         """Foot positions (2, 2), one row ``(x, height)`` per leg [m] (after ``mj_forward``
         or a step)."""
-        return data.site_xpos[self._plane]
+        return data.site_xpos[self._a, ::2]
 
     def foot_forces(self, data: Any) -> tuple[np.ndarray, float]:
         """The ground force on each foot (2, 2) ``(horizontal, vertical)`` [N], and the
@@ -137,7 +136,7 @@ class MujocoMap:
     def loop_error(self, data: Any) -> float:
         """Largest distance between the two lower links' ends of a leg [m]: how far the soft
         loop closure lets the parallelogram open."""
-        x = data.site_xpos
-        d = x[self._a] - x[self._b]
+        x = data.site_xpos[self._ab]
+        d = x[:2] - x[2:]
         # np.linalg.norm's sqrt(d . d), once: sqrt is monotone.
         return math.sqrt(max(float(d[0].dot(d[0])), float(d[1].dot(d[1]))))

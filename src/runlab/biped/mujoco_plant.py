@@ -183,7 +183,7 @@ class MujocoBiped:
 
     def unstable(self) -> bool:
         """Whether MuJoCo reported a bad acceleration (a diverging simulation)."""
-        return bool(self.data.warning[self._badqacc].number > 0)
+        return bool(self.data.warning.number[self._badqacc] > 0)
 
 
 def _com_state(robot: PlanarBiped, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, float]:
@@ -325,7 +325,7 @@ def simulate_mujoco(
                    push)  # fmt: skip
         t += h
         q, v = plant.state()
-        if not math.isfinite(float(q.sum() + v.sum())) or plant.unstable():
+        if not math.isfinite(np.add.reduce(q) + np.add.reduce(v)) or plant.unstable():
             fail("non_finite_state", "MuJoCo's state diverged", t)
             break
         if switch.anchor is not None:

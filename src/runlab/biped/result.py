@@ -103,7 +103,7 @@ def checked_torque(controller: Controller, t: float, q: np.ndarray, v: np.ndarra
     except StepFailure as err:
         fail(err.reason, str(err), t)
         return None
-    if tq.shape != (4,) or not math.isfinite(float(tq.sum())):
+    if tq.shape != (4,) or not math.isfinite(np.add.reduce(tq)):
         fail("non_finite_state", f"controller returned torques {tq}", t)
         return None
     return tq
