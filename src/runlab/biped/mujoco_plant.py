@@ -1,12 +1,15 @@
 """The biped on a second physics engine: MuJoCo, driven by runlab's controllers at 1 kHz.
 
-:class:`MujocoBiped` loads the MJCF of :mod:`runlab.biped.mjcf` and maps between MuJoCo's
-11 tree coordinates and runlab's 7 (:func:`coordinate_map`: ``qpos = G q``, the knees
+:class:`MujocoBiped` loads the MJCF of :mod:`runlab.biped.mjcf` and reads it in runlab's
+coordinates (:class:`~runlab.biped.mujoco_map.MujocoMap`: ``qpos = G q``, the knees
 following the parallelogram). :func:`simulate_mujoco` is the closed loop: at every tick it
 reads the state and the contacts from MuJoCo, tells the controller of touchdowns and
-liftoffs, holds the controller's torque on the four hip motors for ``dt`` (a strict
-zero-order hold; contact is only seen at ticks) and steps MuJoCo ``dt / timestep`` times.
-It returns the same :class:`~runlab.biped.simulate.BipedResult` as runlab's plant.
+liftoffs (:class:`~runlab.biped.foot_switch.FootSwitch`) and apexes
+(:class:`~runlab.biped.apex_detector.ApexDetector`), holds the controller's torque on the
+four hip motors for ``dt`` (a strict zero-order hold; contact is only seen at ticks) and
+steps MuJoCo ``dt / timestep`` times. It returns the same
+:class:`~runlab.biped.simulate.BipedResult` as runlab's plant. Those pieces are public, and
+a loop of one's own built on them gives this loop's numbers (``examples/mujoco_user_loop.py``).
 
 What differs from runlab's plant, by construction:
 
@@ -17,7 +20,8 @@ What differs from runlab's plant, by construction:
 - contact events are seen at the next tick (no event location inside a tick), through a
   debounced foot switch (:class:`~runlab.biped.mjcf.MujocoParams`);
 - in stance the controller sees the velocity projected onto the stance constraint
-  (``contact_aided``, default on), ``v - M^-1 J^T (J M^-1 J^T)^-1 J v``: the estimate of
+  (``contact_aided``, default on; :class:`~runlab.biped.contact_aided.ContactAidedVelocity`),
+  ``v - M^-1 J^T (J M^-1 J^T)^-1 J v``: the estimate of
   a robot whose stance foot is taken as fixed (leg odometry). MuJoCo's soft impact takes
   milliseconds, so right after a touchdown the measured foot still moves; without the
   projection the task-space feedback reacts to that motion and the robot falls within a
