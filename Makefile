@@ -29,14 +29,14 @@ run: $(VENV)/.installed
 	@echo "open $(CURDIR)/results/report/index.html"
 
 test: $(VENV)/.installed-dev
-	$(VENV)/bin/ruff check src tests benchmarks tools
+	$(VENV)/bin/ruff check src tests benchmarks tools examples
 	$(PY) -m pytest
 
 test-all: $(VENV)/.installed-dev
 	$(PY) -m pytest -m ''
 
 lint: $(VENV)/.installed-dev
-	$(VENV)/bin/ruff check src tests benchmarks tools
+	$(VENV)/bin/ruff check src tests benchmarks tools examples
 
 # Every benchmark at its full size (tests/test_benchmarks.py runs each with --smoke);
 # bench_fast_path also writes its ratios (issue 22's speed targets) to results/.
@@ -46,6 +46,7 @@ bench: $(VENV)/.installed
 	$(PY) benchmarks/bench_bid.py
 	$(PY) benchmarks/bench_templates.py
 	$(PY) benchmarks/bench_coldstart.py
+	$(PY) benchmarks/bench_mujoco.py
 	$(PY) benchmarks/bench_world.py
 	$(PY) benchmarks/bench_animate.py
 	mkdir -p results

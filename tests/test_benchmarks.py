@@ -32,6 +32,7 @@ PRINTS = {
                        "where the Python reference path's time goes"),
     "bench_coldstart.py": ("runlab --help",),
     "bench_fast_path.py": ("holds", "biped tick / plant step", "MuJoCo loop overhead"),
+    "bench_mujoco.py": ("overhead / mj_step =",),
     "bench_slip.py": ("speed-up (reference / runlab)", "unreachable targets: median"),
     "bench_templates.py": ("TSLIP / SLIP time ratio:",),
     "bench_world.py": ("x the compiled loop)", "stepping-stone course"),
