@@ -55,7 +55,15 @@ from runlab.biped.dynamics import (
 from runlab.biped.equations import pin_all_terms as _pin_all_terms
 from runlab.biped.kernel import all_terms
 from runlab.biped.program import PROG, SLOT
-from runlab.biped.result import BipedResult, checked_torque, finish, new_result, start_state
+from runlab.biped.result import (
+    BipedResult,
+    add_apex,
+    checked_torque,
+    finish,
+    new_result,
+    start_state,
+    tell,
+)  # fmt: skip
 from runlab.biped.saturation import saturate
 from runlab.biped.sensing import Sensing
 from runlab.errors import StepFailure
@@ -611,15 +619,8 @@ def simulate_plant(robot, controller, q0, v0, t_end, opt, stop: Callable | None,
             at = STAGE.at_tick
             continue
         if kind_ev == EVENT.apex:
-            res.apexes.append({"t": tt, "q": q.copy(), "v": v.copy(), "com": robot.com(q),
-                               "vcom": robot.com_velocity(q, v)})  # fmt: skip
-        name = _EVENT_NAMES[kind_ev]
-        res.events.append((tt, name, leg))
-        res.event_count[name] += 1
-        try:
-            controller.notify(name, tt, *sensors.measure(q, v), leg)
-        except StepFailure as err:
-            fail(err.reason, str(err), tt)
+            add_apex(res, robot, tt, q.copy(), v.copy())
+        tell(res, controller, _EVENT_NAMES[kind_ev], tt, *sensors.measure(q, v), leg, fail)
         if kind_ev == EVENT.unload:  # the liftoff at a tick boundary
             S[STATE.mode], S[STATE.has_anchor] = FLIGHT, 0.0
             MODE[n] = FLIGHT

@@ -53,11 +53,13 @@ from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
 from runlab.biped.result import (
     ControlLog,
+    add_apex,
     checked_torque,
     finish,
     new_result,
     pose_failure,
     start_state,
+    tell,
 )
 from runlab.biped.sensing import Sensing
 from runlab.errors import InvalidParameter, StepFailure
@@ -272,12 +274,7 @@ def simulate_mujoco(
         res.records[kind].append(value)
 
     def event(name: str, tt: float, leg: int) -> None:
-        res.events.append((tt, name, leg))
-        res.event_count[name] += 1
-        try:
-            controller.notify(name, tt, *sensor.measure(q, v), leg)
-        except StepFailure as err:
-            fail(err.reason, str(err), tt)
+        tell(res, controller, name, tt, *sensor.measure(q, v), leg, fail)
 
     try:
         controller.start(t, q, v, record)
@@ -297,8 +294,7 @@ def simulate_mujoco(
         apex = apexes.update(t, q, v, vz, mode == FLIGHT)
         if apex is not None:
             ta, qa, va = apex
-            res.apexes.append({"t": ta, "q": qa, "v": va, "com": robot.com(qa),
-                               "vcom": robot.com_velocity(qa, va)})  # fmt: skip
+            add_apex(res, robot, ta, qa, va)
             event("apex", ta, -1)
         if contact is not None:
             event(contact, t, mode if contact == "touchdown" else was)

@@ -110,6 +110,25 @@ def checked_torque(controller: Controller, t: float, q: np.ndarray, v: np.ndarra
 
 
 # ---------------------------------------------------------------- shared by both loops
+def add_apex(res: BipedResult, robot, t: float, q: np.ndarray, v: np.ndarray) -> None:
+    """Record an apex found by a loop: its time, state (kept as given), COM and COM
+    velocity."""
+    res.apexes.append({"t": t, "q": q, "v": v, "com": robot.com(q),
+                       "vcom": robot.com_velocity(q, v)})  # fmt: skip
+
+
+def tell(res: BipedResult, controller: Controller, name: str, t: float, q: np.ndarray,
+         v: np.ndarray, leg: int, fail: Callable[[str, str, float], None]) -> None:  # fmt: skip
+    """Record the event ``name`` of ``leg`` at ``t`` and tell the controller, with the state
+    it measures there (``notify``); a controller failure goes to ``fail``."""
+    res.events.append((t, name, leg))
+    res.event_count[name] += 1
+    try:
+        controller.notify(name, t, q, v, leg)
+    except StepFailure as err:
+        fail(err.reason, str(err), t)
+
+
 def start_state(robot, q0: np.ndarray, v0: np.ndarray,
                 t_end: float) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
     """The checked initial flight state (copies) of a simulation lasting ``t_end`` [s]."""
