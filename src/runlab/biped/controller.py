@@ -432,8 +432,10 @@ class SlipEmbeddingController:
         (:func:`runlab.biped.task_law.torque`) on this controller's model terms."""
         self.decide(t, q, v, mode)
         prog = self.current_program()
-        terms = self._terms(q, v, self._model)
         try:
+            if self.backend is Backend.COMPILED:  # one compiled call: terms and law
+                return task_law.control(prog, t, q, v, mode, self._tab)
+            terms = self._terms(q, v, self._model)
             return task_law.torque(prog, t, q, v, mode, terms, self._tab)[0]
         except np.linalg.LinAlgError:
             raise StepFailure("task_singular", "the task-space matrix E1 S^T is singular",

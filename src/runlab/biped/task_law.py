@@ -39,6 +39,7 @@ import numpy as np
 from runlab._jit import jit
 from runlab.biped.coordinates import NQ
 from runlab.biped.equations import FLIGHT
+from runlab.biped.kernel import all_terms
 from runlab.biped.landing import landing_guard
 from runlab.biped.osc import osc_affine
 from runlab.biped.priority import limited_solve
@@ -222,6 +223,13 @@ def torque(prog, t, q, v, mode, terms, tab):
     return tau, base
 
 
+@jit
+def control(prog, t, q, v, mode, tab):
+    """:func:`torque` on the compiled model (``tab``) at the measured state: the model terms
+    and the law in one compiled call, for a caller in Python (a user's loop, MuJoCo's)."""
+    return torque(prog, t, q, v, mode, all_terms(q, v, tab), tab)[0]
+
+
 #: Stand-ins for the dense arrays of the plan kind not in use (numba types both arguments).
 NO_SLIP = (np.zeros(3), np.zeros(2), np.zeros(4), np.zeros(2), np.zeros((2, 4)),
            np.zeros((2, 2)), np.zeros(7))  # fmt: skip
@@ -238,7 +246,7 @@ def program(P: np.ndarray, Qc: np.ndarray, Qt: np.ndarray, dense: tuple) -> Prog
 
 
 _NAMES = ("_q", "_ballistic", "_swing_x", "primary_foot", "plan_com", "base_refs", "refs",
-          "reference", "torque")  # fmt: skip
+          "reference", "torque", "control")  # fmt: skip
 
 
 def python_twins() -> types.SimpleNamespace:
