@@ -49,7 +49,7 @@ from runlab.bid.planner import (
     STATUS_REASONS,
     TOUCHDOWN_BELOW_FLOOR,
     Preview,
-    preview_kernel,
+    preview_general,
 )
 from runlab.bid.poly import poly
 from runlab.bid.steering import JoystickProfile, sample_joystick
@@ -76,7 +76,9 @@ CS_TARGET = 38  # 2 x 2: foot target (x, y) of each leg [m]
 CS_T_ARRIVE = 42  # 2: previewed touchdown time of each leg [s]
 CS_FEET = 44  # 2 x 3: foot positions [m] (swing references; the stance foot on the floor)
 CS_PV = 50  # PV_SIZE: the latest preview (runlab.bid.planner layout)
-CS_SIZE = CS_PV + PV_SIZE
+CS_FHAT = CS_PV + PV_SIZE  # 3: the known external force f_hat [N] (an observer's estimate)
+CS_FB = CS_FHAT + 3  # 3: stance feedback [N], sampled at the last tick and held over it
+CS_SIZE = CS_FB + 3
 
 # Layout of the controller parameters ``cp``.
 CP_M = 0
@@ -89,13 +91,20 @@ CP_D_MIN = 6
 CP_SWAY = 7
 CP_N_CMP = 8
 CP_GUARD_DESIRED = 9
-CP_SIZE = 10
+CP_KP = 10  # stance feedback gains [1/s^2], [1/s] (0: none, the paper)
+CP_KD = 11
+CP_SIZE = 12
 
 GUARDS = ("predicted", "desired")
 
 
-def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.ndarray:
-    """The parameter vector ``cp`` of the compiled kernels (layout ``CP_*``)."""
+def controller_params(p: BIDParams, touchdown_guard: str = "predicted",
+                      stance_gains: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """The parameter vector ``cp`` of the compiled kernels (layout ``CP_*``).
+
+    ``stance_gains`` ``(kp, kd)`` [1/s^2, 1/s]: the stance feedback beyond the paper
+    (:func:`stance_feedback`); ``(0, 0)``, none.
+    """
     if touchdown_guard not in GUARDS:
         raise InvalidParameter("touchdown_guard", touchdown_guard, "'predicted' or 'desired'")
     cp = np.zeros(CP_SIZE)
@@ -109,6 +118,7 @@ def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.nd
     cp[CP_SWAY] = p.dx_com_TD
     cp[CP_N_CMP] = p.n_cmp
     cp[CP_GUARD_DESIRED] = touchdown_guard == "desired"
+    cp[CP_KP], cp[CP_KD] = stance_gains
     return cp
 
 
@@ -135,19 +145,54 @@ def stance_plan(cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @jit_inline
+def commanded_leg_force(ts, pz, px, py, m, g, fh, fb):
+    """The commanded leg force [N] at stance time ``ts`` [s]: Eq. (28) with (1), less the
+    known external force ``fh`` (3,) [N], plus the held stance feedback ``fb`` (3,) [N] (both
+    zero in the paper)."""
+    fx, fy, fz = desired_leg_force(ts, pz, px, py, m, g)
+    return fx - fh[0] + fb[0], fy - fh[1] + fb[1], fz - fh[2] + fb[2]
+
+
+@jit_inline
 def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, float, float]:
-    """The commanded leg force [N] at stance time ``ts`` [s] of the current plan, Eq. (28)."""
+    """The commanded leg force [N] at stance time ``ts`` [s] of the current plan
+    (:func:`commanded_leg_force`: Eq. 28, less ``f_hat``, plus the held feedback)."""
     pz, px, py = stance_plan(cs)
-    return desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
+    return commanded_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G], cs[CS_FHAT : CS_FHAT + 3],
+                               cs[CS_FB : CS_FB + 3])  # fmt: skip
+
+
+@jit_inline
+def stance_feedback(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> None:
+    """Sample the stance feedback into ``cs`` (beyond the paper, which re-plans in flight
+    only): ``m (kp e + kd edot)`` [N] on the spline's tracking error at the stance time, from
+    the measured state ``s`` (6,); held until the next tick. Zero without gains."""
+    kp = cp[CP_KP]
+    kd = cp[CP_KD]
+    if kp == 0.0 and kd == 0.0:
+        for i in range(3):
+            cs[CS_FB + i] = 0.0
+        return
+    pz, px, py = stance_plan(cs)
+    ts = cs[CS_TS]
+    m = cp[CP_M]
+    cs[CS_FB] = m * (kp * (poly(px, ts, 0) - s[0]) + kd * (poly(px, ts, 1) - s[3]))
+    cs[CS_FB + 1] = m * (kp * (poly(py, ts, 0) - s[1]) + kd * (poly(py, ts, 1) - s[4]))
+    cs[CS_FB + 2] = m * (kp * (poly(pz, ts, 0) - s[2]) + kd * (poly(pz, ts, 1) - s[5]))
 
 
 @jit_inline
 def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
+    """The preview on the flat floor under the known force ``f_hat`` (the planner's known
+    acceleration ``f_hat / m``: zero in the paper, :func:`preview_kernel`'s case)."""
     side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
-    return preview_kernel(
+    m = cp[CP_M]
+    zf = cp[CP_Z_FLOOR]
+    return preview_general(
         s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nom_x, nom_y, vx, vy, phi, yaw, side,
-        cp[CP_T_S], cp[CP_G], cp[CP_Z_FLOOR], cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN],
-        cp[CP_SWAY], int(cp[CP_N_CMP]), cs[CS_PV : CS_PV + PV_SIZE],
+        cp[CP_T_S], cp[CP_G], zf, zf, zf, cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN],
+        cp[CP_SWAY], int(cp[CP_N_CMP]), cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m,
+        cs[CS_FHAT + 2] / m, False, 0.0, 0.0, 0.0, 0.0, cs[CS_PV : CS_PV + PV_SIZE],
     )  # fmt: skip
 
 
@@ -211,7 +256,10 @@ def controller_tick(
     other = 1 - leg
     if cs[CS_PHASE] == STANCE:
         _swing(cs, other, t, cp[CP_Z_FLOOR])
+        stance_feedback(cs, cp, s)
         return 0
+    for i in range(3):
+        cs[CS_FB + i] = 0.0
     status = _preview(cs, cp, t, s, False, nom_x, nom_y, vx, vy, phi, yaw)
     if status != 0:
         return status
@@ -235,8 +283,9 @@ def guard_height(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> float:
     zf = cp[CP_Z_FLOOR]
     if cp[CP_GUARD_DESIRED] != 0.0:  # Sec. III-A read literally
         z_td = zf + cp[CP_DZ_TD]
-    else:
-        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_G])
+    else:  # under the effective gravity g - f_hat_z / m (g in the paper)
+        ge = cp[CP_G] - cs[CS_FHAT + 2] / cp[CP_M]
+        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], ge)
     cs[CS_Z_GUARD] = z_td
     return z_td
 
@@ -377,6 +426,9 @@ class BIDController:
     touchdown_guard
         ``"predicted"``: the guard height is Eq. (7)'s from the current state (the touchdown
         the preview plans for); ``"desired"``: the fixed ``z_floor + dz_TD,des``.
+    stance_gains
+        ``(kp, kd)`` [1/s^2, 1/s] of the stance feedback beyond the paper
+        (:func:`stance_feedback`); ``(0, 0)``: none.
 
     Raises
     ------
@@ -418,6 +470,7 @@ class BIDController:
         heading0: float = 0.0,
         dt: float = 1e-3,
         touchdown_guard: str = "predicted",
+        stance_gains: tuple[float, float] = (0.0, 0.0),
     ) -> None:
         p = BIDParams() if params is None else params
         if not isinstance(p, BIDParams):
@@ -433,7 +486,7 @@ class BIDController:
         self.heading0 = real("heading0", heading0)
         self.dt = dt
         self.touchdown_guard = touchdown_guard
-        self.cp = controller_params(p, touchdown_guard)
+        self.cp = controller_params(p, touchdown_guard, stance_gains)
         self.cs = np.zeros(CS_SIZE)
         self._started = False
 

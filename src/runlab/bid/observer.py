@@ -20,9 +20,43 @@ from __future__ import annotations
 
 import numpy as np
 
+from runlab._jit import jit_inline
+
+# Layout of the observer state ``ob`` (a flat array, so that a compiled loop carries it).
+OB_STARTED = 0  # 1 once the first sample set p_0
+OB_P0 = 1  # 3: the first measured momentum p_0 [N s]
+OB_INTEGRAL = 4  # 3: I_k [N s]
+OB_F_HAT = 7  # 3: the estimate f_hat_k [N]
+OB_SIZE = 10
+
+
+@jit_inline
+def observer_update(ob: np.ndarray, m: float, g: float, tau: float, dt: float, vx: float,
+                    vy: float, vz: float, impulse: np.ndarray) -> None:  # fmt: skip
+    """One tick of the momentum observer in place on ``ob`` (layout ``OB_*``): the measured
+    velocity ``(vx, vy, vz)`` [m/s] and the commanded leg-force impulse (3,) [N s] over the
+    last tick; ``m`` [kg], ``g`` [m/s^2], ``tau``, ``dt`` [s]. The first sample sets ``p_0``."""
+    px = m * vx
+    py = m * vy
+    pz = m * vz
+    if ob[OB_STARTED] == 0.0:
+        ob[OB_STARTED] = 1.0
+        ob[OB_P0] = px
+        ob[OB_P0 + 1] = py
+        ob[OB_P0 + 2] = pz
+        return
+    w = m * g  # the weight, along z only
+    ob[OB_INTEGRAL] += impulse[0] - 0.0 * dt + ob[OB_F_HAT] * dt
+    ob[OB_INTEGRAL + 1] += impulse[1] - 0.0 * dt + ob[OB_F_HAT + 1] * dt
+    ob[OB_INTEGRAL + 2] += impulse[2] - w * dt + ob[OB_F_HAT + 2] * dt
+    ob[OB_F_HAT] = (px - ob[OB_P0] - ob[OB_INTEGRAL]) / tau
+    ob[OB_F_HAT + 1] = (py - ob[OB_P0 + 1] - ob[OB_INTEGRAL + 1]) / tau
+    ob[OB_F_HAT + 2] = (pz - ob[OB_P0 + 2] - ob[OB_INTEGRAL + 2]) / tau
+
 
 class MomentumObserver:
-    """The force estimate ``f_hat`` [N] from sampled velocities and commanded impulses.
+    """The force estimate ``f_hat`` [N] from sampled velocities and commanded impulses
+    (:func:`observer_update` on its own state).
 
     Parameters
     ----------
@@ -40,12 +74,14 @@ class MomentumObserver:
 
     def __init__(self, m: float, g: float, tau: float, dt: float, noise: float = 0.0,
                  seed: int = 0) -> None:  # fmt: skip
-        self.m, self.tau, self.dt, self.noise = m, tau, dt, noise
-        self.weight = np.array([0.0, 0.0, m * g])
+        self.m, self.g, self.tau, self.dt, self.noise = m, g, tau, dt, noise
         self.rng = np.random.default_rng(seed)
-        self.p0: np.ndarray | None = None
-        self.integral = np.zeros(3)
-        self.f_hat = np.zeros(3)
+        self.ob = np.zeros(OB_SIZE)
+
+    @property
+    def f_hat(self) -> np.ndarray:
+        """The estimate [N] (3,)."""
+        return self.ob[OB_F_HAT : OB_F_HAT + 3].copy()
 
     def measure(self, v: np.ndarray) -> np.ndarray:
         """One velocity sample [m/s] of the true ``v`` (3,), with the sensor's noise."""
@@ -56,10 +92,7 @@ class MomentumObserver:
     def update(self, v: np.ndarray, impulse: np.ndarray) -> np.ndarray:
         """The estimate at a tick from the true velocity ``v`` (3,) [m/s] (sampled here) and
         the leg-force impulse [N s] (3,) the controller commanded over the last tick."""
-        p = self.m * self.measure(v)
-        if self.p0 is None:  # the first sample: nothing to compare yet
-            self.p0 = p
-            return self.f_hat
-        self.integral += impulse - self.weight * self.dt + self.f_hat * self.dt
-        self.f_hat = (p - self.p0 - self.integral) / self.tau
+        u = self.measure(v)
+        observer_update(self.ob, self.m, self.g, self.tau, self.dt, float(u[0]), float(u[1]),
+                        float(u[2]), np.asarray(impulse, dtype=float))  # fmt: skip
         return self.f_hat

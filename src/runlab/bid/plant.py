@@ -31,6 +31,9 @@ from runlab.parameters import array, first_non_vector, real, vector
 
 ForceProfile = Callable[[float], Sequence[float]]
 
+#: ``(max_length, max_force)`` of a leg without limits (the paper's).
+NO_LIMITS = (math.inf, math.inf)
+
 #: Status codes of :func:`state_status` (they follow the planner's codes 1-3).
 COM_BELOW_FLOOR = 4
 NON_FINITE_STATE = 5
@@ -71,17 +74,43 @@ def applied_leg_force(
 
 
 @jit_inline
-def _deriv(x, y, z, fx, fy, fz, foot, fext, m, g, projection):
-    """Acceleration (3 floats) [m/s^2] of the CoM at ``(x, y, z)`` under the commanded force."""
+def limited_leg_force(
+    fx: float, fy: float, fz: float, x: float, y: float, z: float, foot: np.ndarray,
+    projection: bool, max_length: float, max_force: float,
+) -> tuple[float, float, float, bool, bool]:  # fmt: skip
+    """:func:`applied_leg_force`, then the limits of a real leg (beyond the paper): no force
+    with the foot beyond ``max_length`` [m] of the CoM, and a force beyond ``max_force`` [N]
+    scaled down to it (``inf``: no limit, the paper). Returns the force and whether the leg
+    was overstretched and the force capped."""
     ax, ay, az = applied_leg_force(fx, fy, fz, x, y, z, foot, projection)
-    return (ax + fext[0]) / m, (ay + fext[1]) / m, (az + fext[2]) / m - g
+    if max_length == math.inf and max_force == math.inf:
+        return ax, ay, az, False, False
+    dx = foot[0] - x
+    dy = foot[1] - y
+    dz = foot[2] - z
+    if math.sqrt(dx * dx + dy * dy + dz * dz) > max_length:
+        return 0.0, 0.0, 0.0, True, False
+    mag = math.sqrt(ax * ax + ay * ay + az * az)
+    if mag > max_force:
+        r = max_force / mag
+        return ax * r, ay * r, az * r, False, True
+    return ax, ay, az, False, False
+
+
+@jit_inline
+def _deriv(x, y, z, fx, fy, fz, foot, fext, m, g, projection, lim):
+    """Acceleration (3 floats) [m/s^2] of the CoM at ``(x, y, z)`` under the commanded force,
+    and the limit flags (``lim``: longest leg, largest force)."""
+    ax, ay, az, over, capped = limited_leg_force(fx, fy, fz, x, y, z, foot, projection, lim[0],
+                                                 lim[1])  # fmt: skip
+    return (ax + fext[0]) / m, (ay + fext[1]) / m, (az + fext[2]) / m - g, over, capped
 
 
 @jit_inline
 def stance_rk4(
     s: np.ndarray, h: float, f_leg: np.ndarray, foot: np.ndarray, fext: np.ndarray, m: float,
-    g: float, projection: bool, work: np.ndarray,
-) -> None:  # fmt: skip
+    g: float, projection: bool, work: np.ndarray, limits: tuple[float, float] = NO_LIMITS,
+) -> tuple[bool, bool]:  # fmt: skip
     """Advance the stance state ``s`` (6,) in place by ``h`` [s] with one classical RK4 step.
 
     Parameters
@@ -103,28 +132,40 @@ def stance_rk4(
         Apply Eq. (29) (see :func:`applied_leg_force`).
     work
         (5, 6) scratch array.
+    limits
+        ``(max_length, max_force)`` [m, N] of :func:`limited_leg_force`; ``(inf, inf)``: the
+        paper's leg.
+
+    Returns
+    -------
+    (bool, bool)
+        Whether, at any RK4 node, the leg was beyond its longest and the force at its cap.
     """
     # Scalars only: a row view of ``work`` or ``f_leg`` costs a reference-count pair per
     # use in compiled code (``work`` stays in the signature for callers).
     x0, y0, z0, u0, v0, w0 = s[0], s[1], s[2], s[3], s[4], s[5]
-    a1x, a1y, a1z = _deriv(x0, y0, z0, f_leg[0, 0], f_leg[0, 1], f_leg[0, 2], foot, fext, m, g,
-                           projection)  # fmt: skip
+    a1x, a1y, a1z, o1, c1 = _deriv(x0, y0, z0, f_leg[0, 0], f_leg[0, 1], f_leg[0, 2], foot, fext,
+                                   m, g, projection, limits)  # fmt: skip
     hh = 0.5 * h
     u2, v2, w2 = u0 + hh * a1x, v0 + hh * a1y, w0 + hh * a1z
-    a2x, a2y, a2z = _deriv(x0 + hh * u0, y0 + hh * v0, z0 + hh * w0, f_leg[1, 0], f_leg[1, 1],
-                           f_leg[1, 2], foot, fext, m, g, projection)  # fmt: skip
+    a2x, a2y, a2z, o2, c2 = _deriv(x0 + hh * u0, y0 + hh * v0, z0 + hh * w0, f_leg[1, 0],
+                                   f_leg[1, 1], f_leg[1, 2], foot, fext, m, g, projection,
+                                   limits)  # fmt: skip
     u3, v3, w3 = u0 + hh * a2x, v0 + hh * a2y, w0 + hh * a2z
-    a3x, a3y, a3z = _deriv(x0 + hh * u2, y0 + hh * v2, z0 + hh * w2, f_leg[1, 0], f_leg[1, 1],
-                           f_leg[1, 2], foot, fext, m, g, projection)  # fmt: skip
+    a3x, a3y, a3z, o3, c3 = _deriv(x0 + hh * u2, y0 + hh * v2, z0 + hh * w2, f_leg[1, 0],
+                                   f_leg[1, 1], f_leg[1, 2], foot, fext, m, g, projection,
+                                   limits)  # fmt: skip
     u4, v4, w4 = u0 + h * a3x, v0 + h * a3y, w0 + h * a3z
-    a4x, a4y, a4z = _deriv(x0 + h * u3, y0 + h * v3, z0 + h * w3, f_leg[2, 0], f_leg[2, 1],
-                           f_leg[2, 2], foot, fext, m, g, projection)  # fmt: skip
+    a4x, a4y, a4z, o4, c4 = _deriv(x0 + h * u3, y0 + h * v3, z0 + h * w3, f_leg[2, 0],
+                                   f_leg[2, 1], f_leg[2, 2], foot, fext, m, g, projection,
+                                   limits)  # fmt: skip
     s[0] = x0 + h * (u0 + 2.0 * u2 + 2.0 * u3 + u4) / 6.0
     s[1] = y0 + h * (v0 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0
     s[2] = z0 + h * (w0 + 2.0 * w2 + 2.0 * w3 + w4) / 6.0
     s[3] = u0 + h * (a1x + 2.0 * a2x + 2.0 * a3x + a4x) / 6.0
     s[4] = v0 + h * (a1y + 2.0 * a2y + 2.0 * a3y + a4y) / 6.0
     s[5] = w0 + h * (a1z + 2.0 * a2z + 2.0 * a3z + a4z) / 6.0
+    return o1 or o2 or o3 or o4, c1 or c2 or c3 or c4
 
 
 @jit_inline

@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -31,7 +32,9 @@ from runlab.bid.controller import (
     CP_G,
     CP_M,
     CP_T_S,
+    CS_FB,
     CS_FEET,
+    CS_FHAT,
     CS_FOOT,
     CS_LEG,
     CS_PHASE,
@@ -41,18 +44,20 @@ from runlab.bid.controller import (
     CS_TS,
     STANCE,
     BIDController,
+    commanded_leg_force,
     controller_advance,
     controller_tick,
     controller_touchdown,
-    desired_leg_force,
     guard_height,
 )
 from runlab.bid.horizontal import cmp_limit
+from runlab.bid.observer import OB_F_HAT, OB_SIZE, observer_update
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import PV_TARGET2, STATUS_MESSAGES, STATUS_REASONS
 from runlab.bid.plant import (
-    applied_leg_force,
+    NO_LIMITS,
     flight_advance,
+    limited_leg_force,
     sample_force,
     stance_rk4,
     state_status,
@@ -69,7 +74,7 @@ from runlab.parameters import real, vector
 REASONS = {**STATUS_REASONS, **plant.STATUS_REASONS, **PLAUSIBILITY_REASONS}
 MESSAGES = {**STATUS_MESSAGES, **plant.STATUS_MESSAGES}
 
-# Columns of the per-tick record.
+# Columns of the per-tick record (prefix R_).
 R_STATE = 0  # 6
 R_PHASE = 6
 R_LEG = 7
@@ -78,18 +83,61 @@ R_TARGETS = 14  # 2 x 2
 R_FCMD = 18  # 3
 R_FAPP = 21  # 3
 R_CMP = 24  # 2
-R_SIZE = 26
-# Columns of the per-stance record.
-S_T_TD = 0
-S_T_TO = 1
-S_LEG = 2
-S_FOOT = 3  # 3
-S_PLAN = 6  # 17
-S_TD = 23  # 6
-S_TO = 29  # 6
-S_TARGET2 = 35  # 2
-S_MAXLEG = 37
-S_SIZE = 38
+R_FHAT = 26  # 3: the known external force f_hat (the observer's estimate; zero without)
+R_SIZE = 29
+# Columns of the per-stance record (prefix ST_; a row is written at touchdown, complete at
+# take-off).
+ST_T_TD = 0
+ST_T_TO = 1
+ST_LEG = 2
+ST_FOOT = 3  # 3
+ST_PLAN = 6  # 17
+ST_TD = 23  # 6
+ST_TO = 29  # 6
+ST_TARGET2 = 35  # 2
+ST_MAXLEG = 37
+ST_SIZE = 38
+# Counts of the limit events (prefix N_).
+N_OVERSTRETCHED = 0  # stance steps with the leg beyond its longest
+N_FORCE_CAPPED = 1  # stance steps with the leg force at its cap
+N_SIZE = 2
+
+
+class WorldInputs(NamedTuple):
+    """The loop's inputs beyond the paper (:class:`runlab.bid.world.WorldOptions` on the
+    flat floor); :data:`PAPER` is the paper's BID.
+
+    Attributes
+    ----------
+    observer : numpy.ndarray
+        State (``runlab.bid.observer.OB_*``) of the momentum observer.
+    observer_tau : float
+        Its time constant [s]; 0: no observer (``f_hat`` stays zero).
+    noise : numpy.ndarray
+        (N + 1, 3): the noise [m/s] on the observer's velocity sample at each tick; (0, 3):
+        exact samples.
+    limits : tuple of float
+        ``(max_length, max_force)`` [m, N] of the leg (:func:`runlab.bid.plant.
+        limited_leg_force`); ``(inf, inf)``: none.
+    max_stances : int
+        Stop at the take-off of that many stances; 0: run for the duration.
+    record_aim : bool
+        Record in stance the stance leg's foot target where it was aimed at the last flight
+        tick, and that aim as the CMP of a vanishing leg force (the world's records), instead
+        of the foot the touchdown plan put and the limit of Eq. (21) (the paper's).
+    """
+
+    observer: np.ndarray
+    observer_tau: float
+    noise: np.ndarray
+    limits: tuple[float, float]
+    max_stances: int
+    record_aim: bool
+
+
+def paper_inputs() -> WorldInputs:
+    """The inputs of the paper's BID: no observer, no limits, no stop."""
+    return WorldInputs(np.zeros(OB_SIZE), 0.0, np.zeros((0, 3)), NO_LIMITS, 0, False)
 
 
 @jit_inline
@@ -110,11 +158,14 @@ def _record_tick(rec, k, s, cs):
 
 
 @jit_inline
-def _record_leg_force(rec, k, s, ts, cp, plan, foot, m, g, z_floor, projection):
-    """Record the commanded and the applied leg force, and the CMP of the latter, in stance."""
+def _record_leg_force(rec, k, s, ts, cp, plan, foot, m, g, z_floor, projection, fh, fb, limits,
+                      use_aim, aim):  # fmt: skip
+    """Record the commanded and the applied leg force, and the CMP of the latter, in stance.
+    At a vanishing force the CMP is the limit of the plan's (Eq. 21), or the ``aim``."""
     pz, px, py = plan
-    fdx, fdy, fdz = desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
-    fax, fay, faz = applied_leg_force(fdx, fdy, fdz, s[0], s[1], s[2], foot, projection)
+    fdx, fdy, fdz = commanded_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G], fh, fb)
+    fax, fay, faz, _, _ = limited_leg_force(fdx, fdy, fdz, s[0], s[1], s[2], foot, projection,
+                                            limits[0], limits[1])  # fmt: skip
     rec[k, R_FCMD] = fdx
     rec[k, R_FCMD + 1] = fdy
     rec[k, R_FCMD + 2] = fdz
@@ -125,6 +176,9 @@ def _record_leg_force(rec, k, s, ts, cp, plan, foot, m, g, z_floor, projection):
         h = (s[2] - z_floor) / faz
         rec[k, R_CMP] = s[0] - fax * h
         rec[k, R_CMP + 1] = s[1] - fay * h
+    elif use_aim:
+        rec[k, R_CMP] = aim[0]
+        rec[k, R_CMP + 1] = aim[1]
     else:  # force vanishes at TD and TO: the limit of the plan's CMP (Eq. 21)
         rec[k, R_CMP] = cmp_limit(ts, cp[CP_T_S], px, pz, z_floor)
         rec[k, R_CMP + 1] = cmp_limit(ts, cp[CP_T_S], py, pz, z_floor)
@@ -148,16 +202,16 @@ def _record_apex(ap, na, t, s, fe, m, g, h):
 @jit_inline
 def _record_touchdown(row, t, s, cs):
     """Record a touchdown at ``t``: leg, foot, plan, state and the planned CoM at TD2."""
-    row[S_T_TD] = t
-    row[S_LEG] = cs[CS_LEG]
+    row[ST_T_TD] = t
+    row[ST_LEG] = cs[CS_LEG]
     for j in range(3):
-        row[S_FOOT + j] = cs[CS_FOOT + j]
+        row[ST_FOOT + j] = cs[CS_FOOT + j]
     for j in range(17):
-        row[S_PLAN + j] = cs[CS_PLAN + j]
+        row[ST_PLAN + j] = cs[CS_PLAN + j]
     for j in range(6):
-        row[S_TD + j] = s[j]
-    row[S_TARGET2] = cs[CS_PV + PV_TARGET2]
-    row[S_TARGET2 + 1] = cs[CS_PV + PV_TARGET2 + 1]
+        row[ST_TD + j] = s[j]
+    row[ST_TARGET2] = cs[CS_PV + PV_TARGET2]
+    row[ST_TARGET2 + 1] = cs[CS_PV + PV_TARGET2 + 1]
 
 
 @jit_inline
@@ -171,8 +225,10 @@ def _copy_stance(cs, plan, foot):
 
 @jit
 def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection, rec, st, ap,
-          bounds):  # fmt: skip
-    """Run controller and plant over ``nsteps`` ticks, recording into ``rec``, ``st``, ``ap``.
+          bounds, world, counts):  # fmt: skip
+    """Run controller and plant over ``nsteps`` ticks, recording into ``rec``, ``st``, ``ap``
+    (and the limit events into ``counts``), with the inputs beyond the paper ``world``
+    (:class:`WorldInputs`).
 
     Returns ``(k, stances, apexes, status, t_fail, value)``: ``k`` the last tick (one past it
     when the plant failed inside it or a recorded tick was implausible), the counts of
@@ -190,23 +246,48 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
     pz, px, py = plan
     mc = cp[CP_M]
     gc = cp[CP_G]
+    ob = world.observer
+    tau_ob = world.observer_tau
+    noise = world.noise
+    limits = world.limits
+    impulse = np.zeros(3)  # commanded leg-force impulse over the last tick [N s]
+    aim_x = aim_y = 0.0  # the stance leg's foot target at its last flight tick
     ns = 0
     na = 0
+    n_to = 0  # take-offs
     status = 0
     t_fail = math.nan
     maxleg = 0.0
     k = 0
     for k in range(nsteps + 1):
         t = k * dt
+        if tau_ob > 0.0:  # the observer samples the velocity at the tick
+            vx, vy, vz = s[3], s[4], s[5]
+            if noise.shape[0] > 0:
+                vx += noise[k, 0]
+                vy += noise[k, 1]
+                vz += noise[k, 2]
+            observer_update(ob, mc, gc, tau_ob, dt, vx, vy, vz, impulse)
+            for i in range(3):
+                cs[CS_FHAT + i] = ob[OB_F_HAT + i]
+                rec[k, R_FHAT + i] = ob[OB_F_HAT + i]
         status = controller_tick(cs, cp, t, s, nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1],
                                  phi[k], cmd[k, 2])  # fmt: skip
         if status != 0:
             t_fail = t
             break
+        # The known force and the stance feedback change only at the ticks.
+        fh = (cs[CS_FHAT], cs[CS_FHAT + 1], cs[CS_FHAT + 2])
+        fb = (cs[CS_FB], cs[CS_FB + 1], cs[CS_FB + 2])
         _record_tick(rec, k, s, cs)
         fx = fy = fz = 0.0
         if cs[CS_PHASE] == STANCE:
-            _record_leg_force(rec, k, s, cs[CS_TS], cp, plan, foot, m, g, z_floor, projection)
+            if world.record_aim:
+                leg = int(cs[CS_LEG])
+                rec[k, R_TARGETS + 2 * leg] = aim_x
+                rec[k, R_TARGETS + 2 * leg + 1] = aim_y
+            _record_leg_force(rec, k, s, cs[CS_TS], cp, plan, foot, m, g, z_floor, projection,
+                              fh, fb, limits, world.record_aim, (aim_x, aim_y))  # fmt: skip
             fx, fy, fz = rec[k, R_FAPP], rec[k, R_FAPP + 1], rec[k, R_FAPP + 2]
         status, bad = plausibility_status(s[0], s[1], s[2], cs, CS_FEET, fx, fy, fz, nom[k, 0],
                                           nom[k, 1], bounds)  # fmt: skip
@@ -218,6 +299,7 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
         fe = fext[k]
         rem = dt
         tt = t
+        impulse[:] = 0.0
         while rem > 1e-14 and status == 0:
             if cs[CS_PHASE] != STANCE:
                 z_td = guard_height(cs, cp, s)
@@ -229,6 +311,9 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
                 rem -= h
                 if tau < 0.0:
                     break
+                leg = int(cs[CS_LEG])
+                aim_x = cs[CS_TARGET + 2 * leg]
+                aim_y = cs[CS_TARGET + 2 * leg + 1]
                 status = controller_touchdown(cs, cp, tt, s)
                 if status != 0:
                     break
@@ -240,26 +325,35 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
                 ts = cs[CS_TS]
                 h = min(rem, cp[CP_T_S] - ts)
                 for j in range(3):  # nodes ts, ts + 0.5 h, ts + h: (0.5 j) h is exact
-                    fx, fy, fz = desired_leg_force(ts + 0.5 * j * h, pz, px, py, mc, gc)
+                    fx, fy, fz = commanded_leg_force(ts + 0.5 * j * h, pz, px, py, mc, gc, fh,
+                                                     fb)  # fmt: skip
                     f_leg[j, 0] = fx
                     f_leg[j, 1] = fy
                     f_leg[j, 2] = fz
-                stance_rk4(s, h, f_leg, foot, fe, m, g, projection, work)
+                over, capped = stance_rk4(s, h, f_leg, foot, fe, m, g, projection, work, limits)
+                counts[N_OVERSTRETCHED] += int(over)
+                counts[N_FORCE_CAPPED] += int(capped)
+                for i in range(3):  # Simpson's rule: exact for Eq. 28's polynomial
+                    impulse[i] += h * (f_leg[0, i] + 4.0 * f_leg[1, i] + f_leg[2, i]) / 6.0
                 tt += h
                 rem -= h
                 d = math.sqrt((s[0] - foot[0]) ** 2 + (s[1] - foot[1]) ** 2
                               + (s[2] - foot[2]) ** 2)  # fmt: skip
                 maxleg = max(maxleg, d)
                 took_off = controller_advance(cs, cp, tt, h)
+                if took_off:
+                    n_to += 1
                 if took_off and ns < st.shape[0]:
-                    st[ns, S_T_TO] = tt
-                    st[ns, S_MAXLEG] = maxleg
+                    st[ns, ST_T_TO] = tt
+                    st[ns, ST_MAXLEG] = maxleg
                     for j in range(6):
-                        st[ns, S_TO + j] = s[j]
+                        st[ns, ST_TO + j] = s[j]
                     ns += 1
             status = state_status(s, z_floor)
         if status != 0:
             return k + 1, ns, na, status, tt, math.nan
+        if world.max_stances > 0 and n_to >= world.max_stances:
+            return k, ns, na, 0, math.nan, math.nan
     return min(k, nsteps), ns, na, status, t_fail, math.nan
 
 
@@ -375,6 +469,83 @@ def _failure(status: int, t: float, state: np.ndarray, value: float = math.nan,
 MAX_DURATION = 3600.0
 
 
+@dataclass
+class LoopOutput:
+    """What :func:`run_loop` returns: the raw records of the compiled loop, cut to the ticks
+    and stances that were recorded.
+
+    Attributes
+    ----------
+    t, nom, phi, cmd, fext : ndarray
+        Tick times [s], the joystick's nominal CoM (N, 2) [m] and heading [rad], its input
+        (N, 3) and the external force (N, 3) [N], all ticks of the duration.
+    rec : (K, R_SIZE) ndarray
+        Per recorded tick (columns ``R_*``).
+    st : (M, ST_SIZE) ndarray
+        Per touchdown (columns ``ST_*``); the first ``stances`` rows are complete.
+    stances : int
+        Completed stances.
+    in_stance : bool
+        Whether the run ended in stance (then row ``stances`` is its touchdown).
+    apexes : (A, 4) ndarray
+        ``t, x, y, z`` per apex.
+    counts : ndarray
+        Limit events (``N_*``).
+    status, t_fail, value
+        The failure (0: none), its time [s] and the offending value of a plausibility bound.
+    state : ndarray
+        The CoM state (6,) at the end.
+    wall_time_s : float
+    """
+
+    t: np.ndarray
+    nom: np.ndarray
+    phi: np.ndarray
+    cmd: np.ndarray
+    fext: np.ndarray
+    rec: np.ndarray
+    st: np.ndarray
+    stances: int
+    in_stance: bool
+    apexes: np.ndarray
+    counts: np.ndarray
+    status: int
+    t_fail: float
+    value: float
+    state: np.ndarray
+    wall_time_s: float
+
+
+def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, dt: float,
+             joystick, external_force, bounds: Plausibility,
+             world: WorldInputs | None = None) -> LoopOutput:  # fmt: skip
+    """Run the compiled loop from the CoM state ``s`` (6,) (validated; overwritten) with the
+    controller ``ctrl`` (not yet started) over ``duration`` [s] at ``dt`` [s]; ``world``: the
+    inputs beyond the paper (None: :func:`paper_inputs`)."""
+    world = paper_inputs() if world is None else world
+    n = round(duration / dt)
+    t = np.arange(n + 1) * dt
+    cmd = sample_joystick(joystick, t)
+    nom, phi = integrate_joystick(cmd, dt, s[:2], ctrl.heading0)
+    fext = sample_force(external_force, t)
+    ms = int(duration / p.T_s) + 2
+    # Column-major storage behind a (tick, column) view: the loop writes rec[k, c] and every
+    # time series below is a view of contiguous columns, not a copy (copies cost ~20% of a run).
+    rec = np.zeros((R_SIZE, n + 1)).T
+    st = np.zeros((ms, ST_SIZE))
+    ap = np.zeros((ms + 2, 4))
+    counts = np.zeros(N_SIZE, np.int64)
+    ctrl.start(0.0, s)
+    t0 = time.perf_counter()
+    k, ns, na, status, t_fail, bad = _loop(s, dt, n, nom, cmd, phi, fext, ctrl.cs, ctrl.cp, p.m,
+                                           p.g, p.z_floor, p.projection, rec, st, ap,
+                                           bounds.as_array(), world, counts)  # fmt: skip
+    wall = time.perf_counter() - t0
+    kk = k + 1 if status == 0 else k  # samples recorded
+    return LoopOutput(t, nom, phi, cmd, fext, rec[:kk], st, ns, ctrl.phase == STANCE, ap[:na],
+                      counts, status, t_fail, bad, s, wall)  # fmt: skip
+
+
 def simulate(
     p: BIDParams | None = None,
     duration: float = 5.0,
@@ -443,40 +614,40 @@ def simulate(
     vel0 = vector("vel0", vel0, 3, -INPUT_LIMIT, INPUT_LIMIT, "m/s")
     if not pos0[2] > p.z_floor:
         raise InvalidParameter("pos0[2]", pos0[2], f"> z_floor = {p.z_floor:g} [m]")
-    n = round(duration / dt)
-    t = np.arange(n + 1) * dt
-    cmd = sample_joystick(joystick, t)
-    nom, phi = integrate_joystick(cmd, dt, pos0[:2], heading0)
-    fext = sample_force(external_force, t)
-    ms = int(duration / p.T_s) + 2
-    # Column-major storage behind a (tick, column) view: the loop writes rec[k, c] and every
-    # time series below is a view of contiguous columns, not a copy (copies cost ~20% of a run).
-    rec = np.zeros((R_SIZE, n + 1)).T
-    st = np.zeros((ms, S_SIZE))
-    ap = np.zeros((ms + 2, 4))
-    s = np.concatenate([pos0, vel0])
-    ctrl.start(0.0, s)
-    t0 = time.perf_counter()
-    k, ns, na, status, t_fail, bad = _loop(s, dt, n, nom, cmd, phi, fext, ctrl.cs, ctrl.cp, p.m,
-                                           p.g, p.z_floor, p.projection, rec, st, ap,
-                                           bounds.as_array())  # fmt: skip
-    wall = time.perf_counter() - t0
-    kk = k + 1 if status == 0 else k  # samples recorded
-    rec = rec[:kk]
-    col = lambda a, w: rec[:, a : a + w]  # noqa: E731
+    out = run_loop(p, ctrl, np.concatenate([pos0, vel0]), duration, dt, joystick,
+                   external_force, bounds)  # fmt: skip
+    return loop_result(p, dt, out, bounds)
+
+
+def stance_table(st: np.ndarray, ns: int) -> dict:
+    """The per-stance dict of a :class:`BIDRun` from the first ``ns`` rows of ``st``."""
     stcol = lambda a, w: np.ascontiguousarray(st[:ns, a : a + w])  # noqa: E731
-    stances = {
-        "t_td": st[:ns, S_T_TD].copy(), "leg": st[:ns, S_LEG].astype(np.int8),
-        "foot": stcol(S_FOOT, 3), "plan": stcol(S_PLAN, 17), "td_state": stcol(S_TD, 6),
-        "to_state": stcol(S_TO, 6), "t_to": st[:ns, S_T_TO].copy(),
-        "target2": stcol(S_TARGET2, 2), "max_leg_length": st[:ns, S_MAXLEG].copy(),
+    return {
+        "t_td": st[:ns, ST_T_TD].copy(), "leg": st[:ns, ST_LEG].astype(np.int8),
+        "foot": stcol(ST_FOOT, 3), "plan": stcol(ST_PLAN, 17), "td_state": stcol(ST_TD, 6),
+        "to_state": stcol(ST_TO, 6), "t_to": st[:ns, ST_T_TO].copy(),
+        "target2": stcol(ST_TARGET2, 2), "max_leg_length": st[:ns, ST_MAXLEG].copy(),
     }  # fmt: skip
-    return BIDRun(
-        params=p, dt=dt, t=t[:kk], pos=col(R_STATE, 3), vel=col(R_STATE + 3, 3),
+
+
+def loop_series(p: BIDParams, dt: float, out: LoopOutput) -> dict:
+    """The time series of a :class:`BIDRun` (keyword arguments) from the loop's records."""
+    rec = out.rec
+    kk = rec.shape[0]
+    col = lambda a, w: rec[:, a : a + w]  # noqa: E731
+    return dict(
+        params=p, dt=dt, t=out.t[:kk], pos=col(R_STATE, 3), vel=col(R_STATE + 3, 3),
         phase=rec[:, R_PHASE].astype(np.int8), leg=rec[:, R_LEG].astype(np.int8),
         feet=col(R_FEET, 6).reshape(kk, 2, 3), foot_targets=col(R_TARGETS, 4).reshape(kk, 2, 2),
-        force_cmd=col(R_FCMD, 3), force_leg=col(R_FAPP, 3), force_ext=fext[:kk],
-        cmp=col(R_CMP, 2), ref_pos=nom[:kk], ref_heading=phi[:kk], joystick=cmd[:kk],
-        stances=stances, apexes={"t": ap[:na, 0].copy(), "pos": ap[:na, 1:4].copy()},
-        failure=_failure(status, t_fail, s, bad, bounds) if status else None, wall_time_s=wall,
+        force_cmd=col(R_FCMD, 3), force_leg=col(R_FAPP, 3), force_ext=out.fext[:kk],
+        cmp=col(R_CMP, 2), ref_pos=out.nom[:kk], ref_heading=out.phi[:kk],
+        joystick=out.cmd[:kk], stances=stance_table(out.st, out.stances),
+        apexes={"t": out.apexes[:, 0].copy(), "pos": out.apexes[:, 1:4].copy()},
+        wall_time_s=out.wall_time_s,
     )  # fmt: skip
+
+
+def loop_result(p: BIDParams, dt: float, out: LoopOutput, bounds: Plausibility) -> BIDRun:
+    """The :class:`BIDRun` of a :func:`run_loop`."""
+    fail = _failure(out.status, out.t_fail, out.state, out.value, bounds) if out.status else None
+    return BIDRun(**loop_series(p, dt, out), failure=fail)

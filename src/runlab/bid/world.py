@@ -55,11 +55,25 @@ from typing import Any
 
 import numpy as np
 
-from runlab.bid.observer import MomentumObserver
+from runlab.bid.controller import BIDController
+from runlab.bid.observer import OB_SIZE, MomentumObserver
 from runlab.bid.params import BIDParams
-from runlab.bid.plant import applied_leg_force, flight_advance, sample_force
+from runlab.bid.plant import NO_LIMITS, applied_leg_force, flight_advance, sample_force
+from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
-from runlab.bid.simulate import BIDRun, _record_apex
+from runlab.bid.simulate import (
+    N_FORCE_CAPPED,
+    N_OVERSTRETCHED,
+    R_FHAT,
+    ST_FOOT,
+    ST_LEG,
+    ST_T_TD,
+    BIDRun,
+    WorldInputs,
+    _record_apex,
+    loop_series,
+    run_loop,
+)
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.bid.swing import SWING_CLEARANCE
 from runlab.bid.terrain import Flat, SteppingStones
@@ -306,6 +320,9 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     if not s[2] > ground.height_at(s[0], s[1]):
         raise InvalidParameter("pos0[2]", s[2], f"> the ground there, "
                                f"{ground.height_at(s[0], s[1]):g} [m]")  # fmt: skip
+    if o.paper_feet:
+        return _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg,
+                               bounds, max_stances)  # fmt: skip
     n = round(duration / dt)
     t_grid = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t_grid)
@@ -400,6 +417,47 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     if feet is not None:
         counts["swing_capped"], counts["swing_reach_held"] = feet.capped, feet.reach_held
     return _result(p, o, dt, rec, run, apexes[:n_ap], wall, nom, phi, cmd, fext)
+
+
+def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, bounds,
+                    max_stances) -> WorldRun:  # fmt: skip
+    """The world on the paper's flat floor with the paper's feet (``o.paper_feet``): the one
+    compiled loop (:func:`runlab.bid.simulate.run_loop`), the observer, the known force, the
+    stance feedback and the stop after ``max_stances`` its inputs."""
+    n = round(duration / dt)
+    noise = np.zeros((0, 3))
+    if o.observer_noise > 0.0:  # the observer's stream: one (3,) draw per tick
+        noise = o.observer_noise * np.random.default_rng(o.noise_seed).standard_normal((n + 1, 3))
+    world = WorldInputs(np.zeros(OB_SIZE), o.observer_tau, noise, NO_LIMITS, max_stances or 0,
+                        True)  # fmt: skip
+    ctrl = BIDController(p, joystick, first_leg=first_leg, dt=dt,
+                         stance_gains=tuple(o.stance_gains))  # fmt: skip
+    out = run_loop(p, ctrl, s, duration, dt, joystick, external_force, bounds, world)
+    series = loop_series(p, dt, out)
+    ns = out.stances
+    nt = ns + int(out.in_stance and out.st.shape[0] > ns)
+    st = series.pop("stances")
+    stances = {k: st[k] for k in ("t_td", "t_to", "leg", "foot", "plan", "td_state", "to_state",
+                                  "target2", "max_leg_length")}  # fmt: skip
+    stances["floor"] = np.full(ns, float(p.z_floor))
+    stances["kind"] = ["expected"] * ns
+    rows = out.st[:nt]
+    touchdowns = {"t": rows[:, ST_T_TD].copy(), "leg": rows[:, ST_LEG].astype(int),
+                  "foot": rows[:, ST_FOOT : ST_FOOT + 3].copy(), "kind": ["expected"] * nt}
+    counts = {"early": 0, "late": 0, "force_capped": int(out.counts[N_FORCE_CAPPED]),
+              "leg_overstretched": int(out.counts[N_OVERSTRETCHED]), "swing_capped": 0,
+              "swing_reach_held": 0, "foothold_held": 0}  # fmt: skip
+    failure = None
+    if out.status:
+        if out.status in PLAUSIBILITY_REASONS:
+            b = float(bounds.as_array()[out.status - min(PLAUSIBILITY_REASONS)])
+            failure = fail(out.status, out.t_fail, out.state, "",
+                           Plausibility.message(out.status, out.value, b))  # fmt: skip
+        else:
+            failure = fail(out.status, out.t_fail, out.state)
+    return WorldRun(**series, stances=stances, failure=failure, options=o,
+                    terrain=Flat(p.z_floor), force_estimate=out.rec[:, R_FHAT : R_FHAT + 3],
+                    touchdowns=touchdowns, events=counts)  # fmt: skip
 
 
 def _record(rec, t, s, ctrl, fc, fa, p):
