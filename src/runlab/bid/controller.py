@@ -163,22 +163,27 @@ def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, floa
 
 
 @jit_inline
-def stance_feedback(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> None:
-    """Sample the stance feedback into ``cs`` (beyond the paper, which re-plans in flight
-    only): ``m (kp e + kd edot)`` [N] on the spline's tracking error at the stance time, from
-    the measured state ``s`` (6,); held until the next tick. Zero without gains."""
-    kp = cp[CP_KP]
-    kd = cp[CP_KD]
+def feedback_force(ts, pz, px, py, s, m, kp, kd):
+    """Stance feedback [N] beyond the paper (which re-plans in flight only): ``m (kp e + kd
+    edot)`` on the tracking error of the plan ``pz``, ``px``, ``py`` at the stance time
+    ``ts`` [s] from the measured state ``s`` (6,); ``(kp, kd)`` [1/s^2, 1/s]. Zero without
+    gains."""
     if kp == 0.0 and kd == 0.0:
-        for i in range(3):
-            cs[CS_FB + i] = 0.0
-        return
+        return 0.0, 0.0, 0.0
+    return (m * (kp * (poly(px, ts, 0) - s[0]) + kd * (poly(px, ts, 1) - s[3])),
+            m * (kp * (poly(py, ts, 0) - s[1]) + kd * (poly(py, ts, 1) - s[4])),
+            m * (kp * (poly(pz, ts, 0) - s[2]) + kd * (poly(pz, ts, 1) - s[5])))  # fmt: skip
+
+
+@jit_inline
+def stance_feedback(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> None:
+    """Sample the stance feedback (:func:`feedback_force`) of the current plan into ``cs``
+    from the measured state ``s`` (6,); held until the next tick."""
     pz, px, py = stance_plan(cs)
-    ts = cs[CS_TS]
-    m = cp[CP_M]
-    cs[CS_FB] = m * (kp * (poly(px, ts, 0) - s[0]) + kd * (poly(px, ts, 1) - s[3]))
-    cs[CS_FB + 1] = m * (kp * (poly(py, ts, 0) - s[1]) + kd * (poly(py, ts, 1) - s[4]))
-    cs[CS_FB + 2] = m * (kp * (poly(pz, ts, 0) - s[2]) + kd * (poly(pz, ts, 1) - s[5]))
+    fx, fy, fz = feedback_force(cs[CS_TS], pz, px, py, s, cp[CP_M], cp[CP_KP], cp[CP_KD])
+    cs[CS_FB] = fx
+    cs[CS_FB + 1] = fy
+    cs[CS_FB + 2] = fz
 
 
 @jit_inline

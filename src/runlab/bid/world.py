@@ -58,7 +58,13 @@ import numpy as np
 from runlab.bid.controller import BIDController
 from runlab.bid.observer import OB_SIZE, MomentumObserver
 from runlab.bid.params import BIDParams
-from runlab.bid.plant import NO_LIMITS, applied_leg_force, flight_advance, sample_force
+from runlab.bid.plant import (
+    NO_LIMITS,
+    flight_advance,
+    limited_leg_force,
+    sample_force,
+    stance_rk4,
+)
 from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
 from runlab.bid.simulate import (
@@ -212,50 +218,25 @@ class WorldRun(BIDRun):
     events: dict = field(default_factory=dict)
 
 
-def _applied(f, s, foot, p: BIDParams, limits: LegLimits | None) -> tuple[np.ndarray, int, int]:
-    """The leg force the plant applies [N]: the plant's own (Eq. 29, push only,
-    :func:`runlab.bid.plant.applied_leg_force`), then the leg's limits; and whether the leg
-    was beyond its longest and the force at its cap."""
-    f = np.array(applied_leg_force(f[0], f[1], f[2], s[0], s[1], s[2], foot, p.projection))
-    if limits is None:
-        return f, 0, 0
-    if float(np.linalg.norm(foot - s[:3])) > limits.max_length:
-        return np.zeros(3), 1, 0
-    mag = float(np.linalg.norm(f))
-    if mag > limits.max_force:
-        return f * (limits.max_force / mag), 0, 1
-    return f, 0, 0
+def _limits(limits: LegLimits | None) -> tuple[float, float]:
+    """``(max_length, max_force)`` of :func:`runlab.bid.plant.limited_leg_force`."""
+    return NO_LIMITS if limits is None else (limits.max_length, limits.max_force)
 
 
 def _stance_step(s, h, ctrl, fe, p, limits, counts) -> np.ndarray:
-    """One RK4 step of the stance over ``h``; returns the commanded leg-force impulse [N s]
-    over it (Simpson's rule on the command at the RK nodes: exact for Eq. 28's polynomial)."""
+    """One RK4 step of the stance over ``h`` (:func:`runlab.bid.plant.stance_rk4`, the leg's
+    limits included); returns the commanded leg-force impulse [N s] over it (Simpson's rule
+    on the command at the RK nodes: exact for Eq. 28's polynomial)."""
     ts = ctrl.ts
-    foot = ctrl.foot
-    fb = ctrl.held_feedback  # sampled at the control tick, held over it
-    cmds = [ctrl.leg_force(ts) + fb, ctrl.leg_force(ts + 0.5 * h) + fb,
-            ctrl.leg_force(ts + h) + fb]  # fmt: skip
-    grav = np.array([0.0, 0.0, -p.g])
-    flags = np.zeros(2, int)
+    f_leg = np.array([ctrl.leg_force(ts), ctrl.leg_force(ts + 0.5 * h), ctrl.leg_force(ts + h)])
+    over, capped = stance_rk4(s, h, f_leg, ctrl.foot, fe, p.m, p.g, p.projection, _WORK,
+                              _limits(limits))  # fmt: skip
+    counts["leg_overstretched"] += int(over)
+    counts["force_capped"] += int(capped)
+    return h * (f_leg[0] + 4.0 * f_leg[1] + f_leg[2]) / 6.0
 
-    def deriv(x, f_cmd):
-        f, over, capped = _applied(f_cmd, x, foot, p, limits)
-        flags[0] |= over
-        flags[1] |= capped
-        return x[3:], (f + fe) / p.m + grav
 
-    v1, a1 = deriv(s, cmds[0])
-    s2 = np.concatenate([s[:3] + 0.5 * h * v1, s[3:] + 0.5 * h * a1])
-    v2, a2 = deriv(s2, cmds[1])
-    s3 = np.concatenate([s[:3] + 0.5 * h * v2, s[3:] + 0.5 * h * a2])
-    v3, a3 = deriv(s3, cmds[1])
-    s4 = np.concatenate([s[:3] + h * v3, s[3:] + h * a3])
-    v4, a4 = deriv(s4, cmds[2])
-    s[:3] += h * (v1 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0
-    s[3:] += h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
-    counts["leg_overstretched"] += int(flags[0])
-    counts["force_capped"] += int(flags[1])
-    return h * (cmds[0] + 4.0 * cmds[1] + cmds[2]) / 6.0
+_WORK = np.zeros((5, 6))
 
 
 @dataclass
@@ -368,8 +349,11 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
             for i in range(2):
                 feet.set_target(i, ctrl.target[i], ctrl.t_arrive[i])
         ctrl.held_feedback = ctrl.feedback(ctrl.ts, s) if ctrl.stance else np.zeros(3)
-        fc = ctrl.leg_force(ctrl.ts) + ctrl.held_feedback if ctrl.stance else np.zeros(3)
-        fa = _applied(fc, s, ctrl.foot, p, o.limits)[0] if ctrl.stance else np.zeros(3)
+        fc = ctrl.leg_force(ctrl.ts) if ctrl.stance else np.zeros(3)
+        fa = np.zeros(3)
+        if ctrl.stance:
+            fa = np.array(limited_leg_force(fc[0], fc[1], fc[2], s[0], s[1], s[2], ctrl.foot,
+                                            p.projection, *_limits(o.limits))[:3])  # fmt: skip
         _record(rec, t, s, ctrl, fc, fa, p)
         run.failure = tick_failure(run, ctrl, o, t, s, fa, nom[k], bnd)
         if run.failure is not None or k == n:

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from runlab.bid.controller import commanded_leg_force, feedback_force
 from runlab.bid.flight import touchdown_height
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import (
@@ -31,7 +32,6 @@ from runlab.bid.planner import (
     PV_TARGET3,
     preview_general,
 )
-from runlab.bid.poly import poly
 from runlab.bid.swing import swing_reference
 
 #: How far from a known floor's edges [m] a coming foot target is held.
@@ -268,22 +268,18 @@ class WorldController:
         return 0
 
     def leg_force(self, ts) -> np.ndarray:
-        """Commanded leg force [N], Eq. (28) with (1), less the known force ``f_hat``."""
-        p, pl = self.p, self.plan
-        acc = np.array([poly(pl[5:11], ts, 2), poly(pl[11:17], ts, 2), poly(pl[0:5], ts, 2)])
-        return p.m * (acc + np.array([0.0, 0.0, p.g])) - self.f_hat
+        """Commanded leg force [N] (:func:`runlab.bid.controller.commanded_leg_force`: Eq. 28
+        with (1), less the known force ``f_hat``) plus the held stance feedback."""
+        pl = self.plan
+        return np.array(commanded_leg_force(ts, pl[0:5], pl[5:11], pl[11:17], self.p.m, self.p.g,
+                                            self.f_hat, self.held_feedback))  # fmt: skip
 
     def feedback(self, ts, s) -> np.ndarray:
-        """Stance feedback [N] on the spline's tracking error at stance time ``ts`` from the
-        measured state ``s`` (6,): ``m (kp e + kd edot)`` with ``(kp, kd)`` =
-        ``WorldOptions.stance_gains`` (zero by default: the paper re-plans only in flight)."""
+        """Stance feedback [N] at stance time ``ts`` from the measured state ``s`` (6,)
+        (:func:`runlab.bid.controller.feedback_force` with ``WorldOptions.stance_gains``)."""
         kp, kd = self.o.stance_gains
-        if kp == 0.0 and kd == 0.0:
-            return np.zeros(3)
         pl = self.plan
-        pos = np.array([poly(pl[5:11], ts, 0), poly(pl[11:17], ts, 0), poly(pl[0:5], ts, 0)])
-        vel = np.array([poly(pl[5:11], ts, 1), poly(pl[11:17], ts, 1), poly(pl[0:5], ts, 1)])
-        return self.p.m * (kp * (pos - s[:3]) + kd * (vel - s[3:]))
+        return np.array(feedback_force(ts, pl[0:5], pl[5:11], pl[11:17], s, self.p.m, kp, kd))
 
     def advance(self, t, h) -> bool:
         """Advance the stance timer; take off at ``T_s``."""
