@@ -60,6 +60,9 @@ from runlab.parameters import real
 
 FLIGHT = 0
 STANCE = 1
+#: The contact mode of :class:`runlab.hybrid.protocols.Controller` in flight (in stance: the
+#: stance leg, 0 left, 1 right), as the biped's.
+MODE_FLIGHT = -1
 
 # Layout of the controller state ``cs`` (floats; legs: 0 left, 1 right).
 CS_PHASE = 0  # FLIGHT or STANCE
@@ -344,13 +347,20 @@ def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bo
     cs[CS_TS] += h
     if not cs[CS_TS] >= cp[CP_T_S] - 1e-12:
         return False
+    controller_liftoff(cs, t)
+    return True
+
+
+@jit_inline
+def controller_liftoff(cs: np.ndarray, t: float) -> None:
+    """Take off at time ``t`` [s]: the stance foot becomes the swing foot, lifted off at
+    ``t``, and the other leg is next."""
     leg = int(cs[CS_LEG])
     cs[CS_LIFTOFF + 2 * leg] = cs[CS_FOOT]
     cs[CS_LIFTOFF + 2 * leg + 1] = cs[CS_FOOT + 1]
     cs[CS_T_LIFTOFF + leg] = t
     cs[CS_LEG] = 1 - leg
     cs[CS_PHASE] = FLIGHT
-    return True
 
 
 # ------------------------------------------------------------------ Python interface
@@ -496,24 +506,36 @@ class BIDController:
         self._started = False
 
     # -------------------------------------------------------------- events and commands
-    def start(self, t: float, state) -> None:
-        """Start in flight at time ``t`` [s] from the CoM state ``(x, y, z, xdot, ydot, zdot)``.
+    def start(self, t: float, q, v=None, record=None) -> None:
+        """Start in flight at time ``t`` [s] from the CoM position ``q`` (3,) [m] and velocity
+        ``v`` (3,) [m/s] (:class:`runlab.hybrid.protocols.Controller`), or from the CoM state
+        ``q`` = ``(x, y, z, xdot, ydot, zdot)`` with ``v`` None.
 
         The joystick's nominal CoM starts at the CoM's ``(x, y)``, its heading at
-        ``heading0``; both feet rest under the CoM.
+        ``heading0``; both feet rest under the CoM. ``record(kind, value)``, if given,
+        receives the controller's decisions: each touchdown's ``"foot"`` (3,) [m].
         """
-        s = _state("state", state)
+        s = _state("state", q if v is None else np.concatenate([np.ravel(q), np.ravel(v)]))
         controller_start(self.cs, self.cp, float(t), s, self.first_leg)
         self._origin = s[:2].copy()
         self._integral = np.zeros(3)  # joystick integrated over the past ticks
         self._held = None
+        self._t_last = float(t)
+        self._guard_fresh = False
+        self._record = record
         self._started = True
 
-    def control(self, t: float, state) -> BIDCommand:
-        """The controller at the control tick ``t`` [s] with the measured CoM ``state`` (6,).
+    def control(self, t: float, q, v=None, mode: int | None = None) -> BIDCommand:
+        """The controller at the control tick ``t`` [s] with the measured CoM: position ``q``
+        (3,) and velocity ``v`` (3,) (:class:`runlab.hybrid.protocols.Controller`; ``mode``,
+        the contact mode the simulator sees, is not needed: the controller keeps its own,
+        :attr:`mode`), or the CoM state ``q`` (6,) with ``v`` None.
 
-        Samples the joystick at ``t``; in flight re-plans both stances (Sec. III-F) and moves
-        the foot targets and swing references.
+        Samples the joystick at ``t`` and integrates it (zero-order hold, as
+        :func:`runlab.bid.steering.integrate_joystick`) over the time since the last call;
+        calls ``dt`` apart to 1e-9 relative (the ticks ``k dt`` of a loop) count as exactly
+        ``dt``, as that integration does. In flight re-plans both stances (Sec. III-F) and
+        moves the foot targets and swing references.
 
         Raises
         ------
@@ -521,19 +543,40 @@ class BIDController:
             No plan exists from this state (the run has failed).
         """
         self._require_started()
-        s = _state("state", state)
-        cmd = sample_joystick(self.joystick, np.array([float(t)]))[0]
+        s = _state("state", q if v is None else np.concatenate([np.ravel(q), np.ravel(v)]))
+        t = float(t)
+        cmd = sample_joystick(self.joystick, np.array([t]))[0]
         if self._held is not None:  # zero-order hold, as runlab.bid.steering.integrate_joystick
-            self._integral += self._held * self.dt
+            h = t - self._t_last
+            if abs(h - self.dt) <= 1e-9 * self.dt:  # the loop's ticks: k dt - (k - 1) dt
+                h = self.dt
+            self._integral += self._held * h
         self._held = cmd
+        self._t_last = t
+        self._guard_fresh = False
         nom_x = self._origin[0] + self._integral[0]
         nom_y = self._origin[1] + self._integral[1]
         phi = self.heading0 + self._integral[2]
-        status = controller_tick(self.cs, self.cp, float(t), s, nom_x, nom_y, cmd[0], cmd[1],
-                                 phi, cmd[2])  # fmt: skip
+        status = controller_tick(self.cs, self.cp, t, s, nom_x, nom_y, cmd[0], cmd[1], phi,
+                                 cmd[2])  # fmt: skip
         self._raise(status, t)
         force = self.leg_force(self.stance_time) if self.phase == STANCE else np.zeros(3)
         return BIDCommand(self.phase, self.leg, force, self.feet, self.foot_targets)
+
+    def notify(self, event: str, t: float, q, v, leg: int) -> None:
+        """A contact event found by the simulator (:class:`runlab.hybrid.protocols.
+        Controller`) at ``t`` [s], CoM position ``q`` (3,) and velocity ``v`` (3,):
+        ``"touchdown"`` starts the stance (:meth:`touchdown`), ``"liftoff"`` ends it now if
+        the stance timer has not (:meth:`advance` takes off at ``T_s``), ``"apex"`` changes
+        nothing. ``leg`` is the simulator's leg; the controller keeps its own alternation.
+        """
+        if event == "touchdown":
+            self.touchdown(t, np.concatenate([np.ravel(q), np.ravel(v)]))
+        elif event == "liftoff":
+            if self.phase == STANCE:
+                controller_liftoff(self.cs, float(t))
+        elif event != "apex":
+            raise InvalidParameter("event", event, "'touchdown', 'liftoff' or 'apex'")
 
     def touchdown_height(self, state) -> float:
         """Touchdown height ``z_TD`` [m] of the guard for the flight state ``state`` (6,).
@@ -543,7 +586,9 @@ class BIDController:
         of each flight step. :meth:`touchdown` checks the last value.
         """
         self._require_started()
-        return float(guard_height(self.cs, self.cp, _state("state", state)))
+        z_td = float(guard_height(self.cs, self.cp, _state("state", state)))
+        self._guard_fresh = True
+        return z_td
 
     def touchdown(self, t: float, state) -> np.ndarray:
         """Touch down at time ``t`` [s] in the CoM ``state`` (6,) where the guard fired.
@@ -562,8 +607,14 @@ class BIDController:
             The touchdown height was not above the floor, or no plan exists.
         """
         self._require_phase(FLIGHT, "touchdown")
-        status = controller_touchdown(self.cs, self.cp, float(t), _state("state", state))
+        s = _state("state", state)
+        if not self._guard_fresh:  # no guard for this flight step: evaluate it here
+            guard_height(self.cs, self.cp, s)
+        status = controller_touchdown(self.cs, self.cp, float(t), s)
+        self._guard_fresh = False
         self._raise(status, t)
+        if self._record is not None:
+            self._record("foot", self.foot)
         return self.foot
 
     def leg_force(self, t_s: float) -> np.ndarray:
@@ -589,6 +640,12 @@ class BIDController:
     leg = _Entry(CS_LEG, int, "Stance leg in stance, next stance leg in flight (0 left, 1 right).")
     stance_time = _Entry(CS_TS, float, "Stance timer ``t_s`` [s] (0 at touchdown).")
     touchdown_time = _Entry(CS_T_TD, float, "Time of the last touchdown [s] (0 before the first).")
+
+    @property
+    def mode(self) -> int:
+        """The contact mode of :class:`runlab.hybrid.protocols.Controller`: ``-1``
+        (:data:`MODE_FLIGHT`) in flight, the stance leg (0 left, 1 right) in stance."""
+        return self.leg if self.phase == STANCE else MODE_FLIGHT
 
     @property
     def stance_time_left(self) -> float:
