@@ -1,12 +1,15 @@
 """BID beyond the paper's world: uneven and unforeseen ground, stepping stones, a disturbance
 observer and the limits of a real leg.
 
-:func:`simulate_world` is a second closed loop of the BID controller, written in Python
-around the compiled planner (:func:`runlab.bid.planner.preview_general`) so that each
-extension can be switched on alone (:class:`WorldOptions`). With every extension off on flat
-ground it is the paper's controller and plant, and it reproduces
-:func:`runlab.bid.simulate` (``tests/bid/test_world.py``), so a run with an extension on is
-measured against plain BID in the same loop.
+:func:`simulate_world` runs BID with the extensions of :class:`WorldOptions`, each of which
+can be switched on alone. On the paper's flat floor with the paper's feet
+(:attr:`WorldOptions.paper_feet`: the observer, its noise, a push, the stance feedback) it
+is :func:`runlab.bid.simulate`'s compiled loop with those options as its inputs
+(:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, terrain, stones and leg limits
+still run in a Python loop around the compiled planner
+(:func:`runlab.bid.planner.preview_general`), the controller's force law and the plant's
+RK4. With every extension off it reproduces :func:`runlab.bid.simulate`
+(``tests/bid/test_world.py``).
 
 - **Feet.** On the paper's flat floor without leg limits the feet are the paper's (a foot is
   put at its stance plan's mean CMP at touchdown). Everywhere else a foot gets to its

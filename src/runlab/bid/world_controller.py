@@ -1,9 +1,11 @@
 """The BID controller of :mod:`runlab.bid.world`: per-stance floors, targeted footholds and
 a known external force around the compiled planner (:func:`runlab.bid.planner.preview_general`).
 
-It mirrors :mod:`runlab.bid.controller` (the same planner, state machine, swing feet and
-leg-force command, Eqs. 28 and 1) and adds what :class:`runlab.bid.world.WorldOptions` asks
-for; the closed loop in :mod:`runlab.bid.world` drives it.
+It runs :mod:`runlab.bid.controller`'s kernels (the planner, the swing reference, the
+leg-force command of Eqs. 28 and 1 less ``f_hat``, the stance feedback) and adds the
+footholds :class:`runlab.bid.world.WorldOptions` asks for beyond the flat floor; the Python
+loop of :mod:`runlab.bid.world` drives it (on the flat floor with the paper's feet the
+compiled loop runs :class:`runlab.bid.controller.BIDController` instead).
 
 Footholds are chosen in flight only, by re-planning the CoM targets (the foot targets follow
 them): on stepping stones the foot target after next goes to its stone's centre; on a known
