@@ -49,7 +49,7 @@ from runlab.bid.planner import (
     STATUS_REASONS,
     TOUCHDOWN_BELOW_FLOOR,
     Preview,
-    preview_kernel,
+    preview_general,
 )
 from runlab.bid.poly import poly
 from runlab.bid.steering import JoystickProfile, sample_joystick
@@ -60,6 +60,9 @@ from runlab.parameters import real
 
 FLIGHT = 0
 STANCE = 1
+#: The contact mode of :class:`runlab.hybrid.protocols.Controller` in flight (in stance: the
+#: stance leg, 0 left, 1 right), as the biped's.
+MODE_FLIGHT = -1
 
 # Layout of the controller state ``cs`` (floats; legs: 0 left, 1 right).
 CS_PHASE = 0  # FLIGHT or STANCE
@@ -76,7 +79,9 @@ CS_TARGET = 38  # 2 x 2: foot target (x, y) of each leg [m]
 CS_T_ARRIVE = 42  # 2: previewed touchdown time of each leg [s]
 CS_FEET = 44  # 2 x 3: foot positions [m] (swing references; the stance foot on the floor)
 CS_PV = 50  # PV_SIZE: the latest preview (runlab.bid.planner layout)
-CS_SIZE = CS_PV + PV_SIZE
+CS_FHAT = CS_PV + PV_SIZE  # 3: the known external force f_hat [N] (an observer's estimate)
+CS_FB = CS_FHAT + 3  # 3: stance feedback [N], sampled at the last tick and held over it
+CS_SIZE = CS_FB + 3
 
 # Layout of the controller parameters ``cp``.
 CP_M = 0
@@ -89,13 +94,20 @@ CP_D_MIN = 6
 CP_SWAY = 7
 CP_N_CMP = 8
 CP_GUARD_DESIRED = 9
-CP_SIZE = 10
+CP_KP = 10  # stance feedback gains [1/s^2], [1/s] (0: none, the paper)
+CP_KD = 11
+CP_SIZE = 12
 
 GUARDS = ("predicted", "desired")
 
 
-def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.ndarray:
-    """The parameter vector ``cp`` of the compiled kernels (layout ``CP_*``)."""
+def controller_params(p: BIDParams, touchdown_guard: str = "predicted",
+                      stance_gains: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """The parameter vector ``cp`` of the compiled kernels (layout ``CP_*``).
+
+    ``stance_gains`` ``(kp, kd)`` [1/s^2, 1/s]: the stance feedback beyond the paper
+    (:func:`stance_feedback`); ``(0, 0)``, none.
+    """
     if touchdown_guard not in GUARDS:
         raise InvalidParameter("touchdown_guard", touchdown_guard, "'predicted' or 'desired'")
     cp = np.zeros(CP_SIZE)
@@ -109,6 +121,7 @@ def controller_params(p: BIDParams, touchdown_guard: str = "predicted") -> np.nd
     cp[CP_SWAY] = p.dx_com_TD
     cp[CP_N_CMP] = p.n_cmp
     cp[CP_GUARD_DESIRED] = touchdown_guard == "desired"
+    cp[CP_KP], cp[CP_KD] = stance_gains
     return cp
 
 
@@ -135,19 +148,59 @@ def stance_plan(cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 @jit_inline
+def commanded_leg_force(ts, pz, px, py, m, g, fh, fb):
+    """The commanded leg force [N] at stance time ``ts`` [s]: Eq. (28) with (1), less the
+    known external force ``fh`` (3,) [N], plus the held stance feedback ``fb`` (3,) [N] (both
+    zero in the paper)."""
+    fx, fy, fz = desired_leg_force(ts, pz, px, py, m, g)
+    return fx - fh[0] + fb[0], fy - fh[1] + fb[1], fz - fh[2] + fb[2]
+
+
+@jit_inline
 def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, float, float]:
-    """The commanded leg force [N] at stance time ``ts`` [s] of the current plan, Eq. (28)."""
+    """The commanded leg force [N] at stance time ``ts`` [s] of the current plan
+    (:func:`commanded_leg_force`: Eq. 28, less ``f_hat``, plus the held feedback)."""
     pz, px, py = stance_plan(cs)
-    return desired_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G])
+    return commanded_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G], cs[CS_FHAT : CS_FHAT + 3],
+                               cs[CS_FB : CS_FB + 3])  # fmt: skip
+
+
+@jit_inline
+def feedback_force(ts, pz, px, py, s, m, kp, kd):
+    """Stance feedback [N] beyond the paper (which re-plans in flight only): ``m (kp e + kd
+    edot)`` on the tracking error of the plan ``pz``, ``px``, ``py`` at the stance time
+    ``ts`` [s] from the measured state ``s`` (6,); ``(kp, kd)`` [1/s^2, 1/s]. Zero without
+    gains."""
+    if kp == 0.0 and kd == 0.0:
+        return 0.0, 0.0, 0.0
+    return (m * (kp * (poly(px, ts, 0) - s[0]) + kd * (poly(px, ts, 1) - s[3])),
+            m * (kp * (poly(py, ts, 0) - s[1]) + kd * (poly(py, ts, 1) - s[4])),
+            m * (kp * (poly(pz, ts, 0) - s[2]) + kd * (poly(pz, ts, 1) - s[5])))  # fmt: skip
+
+
+@jit_inline
+def stance_feedback(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> None:
+    """Sample the stance feedback (:func:`feedback_force`) of the current plan into ``cs``
+    from the measured state ``s`` (6,); held until the next tick."""
+    pz, px, py = stance_plan(cs)
+    fx, fy, fz = feedback_force(cs[CS_TS], pz, px, py, s, cp[CP_M], cp[CP_KP], cp[CP_KD])
+    cs[CS_FB] = fx
+    cs[CS_FB + 1] = fy
+    cs[CS_FB + 2] = fz
 
 
 @jit_inline
 def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
+    """The preview on the flat floor under the known force ``f_hat`` (the planner's known
+    acceleration ``f_hat / m``: zero in the paper, :func:`preview_kernel`'s case)."""
     side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
-    return preview_kernel(
+    m = cp[CP_M]
+    zf = cp[CP_Z_FLOOR]
+    return preview_general(
         s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nom_x, nom_y, vx, vy, phi, yaw, side,
-        cp[CP_T_S], cp[CP_G], cp[CP_Z_FLOOR], cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN],
-        cp[CP_SWAY], int(cp[CP_N_CMP]), cs[CS_PV : CS_PV + PV_SIZE],
+        cp[CP_T_S], cp[CP_G], zf, zf, zf, cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN],
+        cp[CP_SWAY], int(cp[CP_N_CMP]), cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m,
+        cs[CS_FHAT + 2] / m, False, 0.0, 0.0, 0.0, 0.0, cs[CS_PV : CS_PV + PV_SIZE],
     )  # fmt: skip
 
 
@@ -211,7 +264,10 @@ def controller_tick(
     other = 1 - leg
     if cs[CS_PHASE] == STANCE:
         _swing(cs, other, t, cp[CP_Z_FLOOR])
+        stance_feedback(cs, cp, s)
         return 0
+    for i in range(3):
+        cs[CS_FB + i] = 0.0
     status = _preview(cs, cp, t, s, False, nom_x, nom_y, vx, vy, phi, yaw)
     if status != 0:
         return status
@@ -235,8 +291,9 @@ def guard_height(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> float:
     zf = cp[CP_Z_FLOOR]
     if cp[CP_GUARD_DESIRED] != 0.0:  # Sec. III-A read literally
         z_td = zf + cp[CP_DZ_TD]
-    else:
-        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_G])
+    else:  # under the effective gravity g - f_hat_z / m (g in the paper)
+        ge = cp[CP_G] - cs[CS_FHAT + 2] / cp[CP_M]
+        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], ge)
     cs[CS_Z_GUARD] = z_td
     return z_td
 
@@ -290,13 +347,20 @@ def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bo
     cs[CS_TS] += h
     if not cs[CS_TS] >= cp[CP_T_S] - 1e-12:
         return False
+    controller_liftoff(cs, t)
+    return True
+
+
+@jit_inline
+def controller_liftoff(cs: np.ndarray, t: float) -> None:
+    """Take off at time ``t`` [s]: the stance foot becomes the swing foot, lifted off at
+    ``t``, and the other leg is next."""
     leg = int(cs[CS_LEG])
     cs[CS_LIFTOFF + 2 * leg] = cs[CS_FOOT]
     cs[CS_LIFTOFF + 2 * leg + 1] = cs[CS_FOOT + 1]
     cs[CS_T_LIFTOFF + leg] = t
     cs[CS_LEG] = 1 - leg
     cs[CS_PHASE] = FLIGHT
-    return True
 
 
 # ------------------------------------------------------------------ Python interface
@@ -377,6 +441,9 @@ class BIDController:
     touchdown_guard
         ``"predicted"``: the guard height is Eq. (7)'s from the current state (the touchdown
         the preview plans for); ``"desired"``: the fixed ``z_floor + dz_TD,des``.
+    stance_gains
+        ``(kp, kd)`` [1/s^2, 1/s] of the stance feedback beyond the paper
+        (:func:`stance_feedback`); ``(0, 0)``: none.
 
     Raises
     ------
@@ -418,6 +485,7 @@ class BIDController:
         heading0: float = 0.0,
         dt: float = 1e-3,
         touchdown_guard: str = "predicted",
+        stance_gains: tuple[float, float] = (0.0, 0.0),
     ) -> None:
         p = BIDParams() if params is None else params
         if not isinstance(p, BIDParams):
@@ -433,29 +501,41 @@ class BIDController:
         self.heading0 = real("heading0", heading0)
         self.dt = dt
         self.touchdown_guard = touchdown_guard
-        self.cp = controller_params(p, touchdown_guard)
+        self.cp = controller_params(p, touchdown_guard, stance_gains)
         self.cs = np.zeros(CS_SIZE)
         self._started = False
 
     # -------------------------------------------------------------- events and commands
-    def start(self, t: float, state) -> None:
-        """Start in flight at time ``t`` [s] from the CoM state ``(x, y, z, xdot, ydot, zdot)``.
+    def start(self, t: float, q, v=None, record=None) -> None:
+        """Start in flight at time ``t`` [s] from the CoM position ``q`` (3,) [m] and velocity
+        ``v`` (3,) [m/s] (:class:`runlab.hybrid.protocols.Controller`), or from the CoM state
+        ``q`` = ``(x, y, z, xdot, ydot, zdot)`` with ``v`` None.
 
         The joystick's nominal CoM starts at the CoM's ``(x, y)``, its heading at
-        ``heading0``; both feet rest under the CoM.
+        ``heading0``; both feet rest under the CoM. ``record(kind, value)``, if given,
+        receives the controller's decisions: each touchdown's ``"foot"`` (3,) [m].
         """
-        s = _state("state", state)
+        s = _state("state", q if v is None else np.concatenate([np.ravel(q), np.ravel(v)]))
         controller_start(self.cs, self.cp, float(t), s, self.first_leg)
         self._origin = s[:2].copy()
         self._integral = np.zeros(3)  # joystick integrated over the past ticks
         self._held = None
+        self._t_last = float(t)
+        self._guard_fresh = False
+        self._record = record
         self._started = True
 
-    def control(self, t: float, state) -> BIDCommand:
-        """The controller at the control tick ``t`` [s] with the measured CoM ``state`` (6,).
+    def control(self, t: float, q, v=None, mode: int | None = None) -> BIDCommand:
+        """The controller at the control tick ``t`` [s] with the measured CoM: position ``q``
+        (3,) and velocity ``v`` (3,) (:class:`runlab.hybrid.protocols.Controller`; ``mode``,
+        the contact mode the simulator sees, is not needed: the controller keeps its own,
+        :attr:`mode`), or the CoM state ``q`` (6,) with ``v`` None.
 
-        Samples the joystick at ``t``; in flight re-plans both stances (Sec. III-F) and moves
-        the foot targets and swing references.
+        Samples the joystick at ``t`` and integrates it (zero-order hold, as
+        :func:`runlab.bid.steering.integrate_joystick`) over the time since the last call;
+        calls ``dt`` apart to 1e-9 relative (the ticks ``k dt`` of a loop) count as exactly
+        ``dt``, as that integration does. In flight re-plans both stances (Sec. III-F) and
+        moves the foot targets and swing references.
 
         Raises
         ------
@@ -463,19 +543,40 @@ class BIDController:
             No plan exists from this state (the run has failed).
         """
         self._require_started()
-        s = _state("state", state)
-        cmd = sample_joystick(self.joystick, np.array([float(t)]))[0]
+        s = _state("state", q if v is None else np.concatenate([np.ravel(q), np.ravel(v)]))
+        t = float(t)
+        cmd = sample_joystick(self.joystick, np.array([t]))[0]
         if self._held is not None:  # zero-order hold, as runlab.bid.steering.integrate_joystick
-            self._integral += self._held * self.dt
+            h = t - self._t_last
+            if abs(h - self.dt) <= 1e-9 * self.dt:  # the loop's ticks: k dt - (k - 1) dt
+                h = self.dt
+            self._integral += self._held * h
         self._held = cmd
+        self._t_last = t
+        self._guard_fresh = False
         nom_x = self._origin[0] + self._integral[0]
         nom_y = self._origin[1] + self._integral[1]
         phi = self.heading0 + self._integral[2]
-        status = controller_tick(self.cs, self.cp, float(t), s, nom_x, nom_y, cmd[0], cmd[1],
-                                 phi, cmd[2])  # fmt: skip
+        status = controller_tick(self.cs, self.cp, t, s, nom_x, nom_y, cmd[0], cmd[1], phi,
+                                 cmd[2])  # fmt: skip
         self._raise(status, t)
         force = self.leg_force(self.stance_time) if self.phase == STANCE else np.zeros(3)
         return BIDCommand(self.phase, self.leg, force, self.feet, self.foot_targets)
+
+    def notify(self, event: str, t: float, q, v, leg: int) -> None:
+        """A contact event found by the simulator (:class:`runlab.hybrid.protocols.
+        Controller`) at ``t`` [s], CoM position ``q`` (3,) and velocity ``v`` (3,):
+        ``"touchdown"`` starts the stance (:meth:`touchdown`), ``"liftoff"`` ends it now if
+        the stance timer has not (:meth:`advance` takes off at ``T_s``), ``"apex"`` changes
+        nothing. ``leg`` is the simulator's leg; the controller keeps its own alternation.
+        """
+        if event == "touchdown":
+            self.touchdown(t, np.concatenate([np.ravel(q), np.ravel(v)]))
+        elif event == "liftoff":
+            if self.phase == STANCE:
+                controller_liftoff(self.cs, float(t))
+        elif event != "apex":
+            raise InvalidParameter("event", event, "'touchdown', 'liftoff' or 'apex'")
 
     def touchdown_height(self, state) -> float:
         """Touchdown height ``z_TD`` [m] of the guard for the flight state ``state`` (6,).
@@ -485,7 +586,9 @@ class BIDController:
         of each flight step. :meth:`touchdown` checks the last value.
         """
         self._require_started()
-        return float(guard_height(self.cs, self.cp, _state("state", state)))
+        z_td = float(guard_height(self.cs, self.cp, _state("state", state)))
+        self._guard_fresh = True
+        return z_td
 
     def touchdown(self, t: float, state) -> np.ndarray:
         """Touch down at time ``t`` [s] in the CoM ``state`` (6,) where the guard fired.
@@ -504,8 +607,14 @@ class BIDController:
             The touchdown height was not above the floor, or no plan exists.
         """
         self._require_phase(FLIGHT, "touchdown")
-        status = controller_touchdown(self.cs, self.cp, float(t), _state("state", state))
+        s = _state("state", state)
+        if not self._guard_fresh:  # no guard for this flight step: evaluate it here
+            guard_height(self.cs, self.cp, s)
+        status = controller_touchdown(self.cs, self.cp, float(t), s)
+        self._guard_fresh = False
         self._raise(status, t)
+        if self._record is not None:
+            self._record("foot", self.foot)
         return self.foot
 
     def leg_force(self, t_s: float) -> np.ndarray:
@@ -531,6 +640,12 @@ class BIDController:
     leg = _Entry(CS_LEG, int, "Stance leg in stance, next stance leg in flight (0 left, 1 right).")
     stance_time = _Entry(CS_TS, float, "Stance timer ``t_s`` [s] (0 at touchdown).")
     touchdown_time = _Entry(CS_T_TD, float, "Time of the last touchdown [s] (0 before the first).")
+
+    @property
+    def mode(self) -> int:
+        """The contact mode of :class:`runlab.hybrid.protocols.Controller`: ``-1``
+        (:data:`MODE_FLIGHT`) in flight, the stance leg (0 left, 1 right) in stance."""
+        return self.leg if self.phase == STANCE else MODE_FLIGHT
 
     @property
     def stance_time_left(self) -> float:

@@ -1,12 +1,15 @@
 """BID beyond the paper's world: uneven and unforeseen ground, stepping stones, a disturbance
 observer and the limits of a real leg.
 
-:func:`simulate_world` is a second closed loop of the BID controller, written in Python
-around the compiled planner (:func:`runlab.bid.planner.preview_general`) so that each
-extension can be switched on alone (:class:`WorldOptions`). With every extension off on flat
-ground it is the paper's controller and plant, and it reproduces
-:func:`runlab.bid.simulate` (``tests/bid/test_world.py``), so a run with an extension on is
-measured against plain BID in the same loop.
+:func:`simulate_world` runs BID with the extensions of :class:`WorldOptions`, each of which
+can be switched on alone. On the paper's flat floor with the paper's feet
+(:attr:`WorldOptions.paper_feet`: the observer, its noise, a push, the stance feedback) it
+is :func:`runlab.bid.simulate`'s compiled loop with those options as its inputs
+(:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, terrain, stones and leg limits
+still run in a Python loop around the compiled planner
+(:func:`runlab.bid.planner.preview_general`), the controller's force law and the plant's
+RK4. With every extension off it reproduces :func:`runlab.bid.simulate`
+(``tests/bid/test_world.py``).
 
 - **Feet.** On the paper's flat floor without leg limits the feet are the paper's (a foot is
   put at its stance plan's mean CMP at touchdown). Everywhere else a foot gets to its
@@ -55,11 +58,31 @@ from typing import Any
 
 import numpy as np
 
-from runlab.bid.observer import MomentumObserver
+from runlab.bid.controller import BIDController
+from runlab.bid.observer import OB_SIZE, MomentumObserver
 from runlab.bid.params import BIDParams
-from runlab.bid.plant import applied_leg_force, flight_advance, sample_force
+from runlab.bid.plant import (
+    NO_LIMITS,
+    flight_advance,
+    limited_leg_force,
+    sample_force,
+    stance_rk4,
+)
+from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
-from runlab.bid.simulate import BIDRun, _record_apex
+from runlab.bid.simulate import (
+    N_FORCE_CAPPED,
+    N_OVERSTRETCHED,
+    R_FHAT,
+    ST_FOOT,
+    ST_LEG,
+    ST_T_TD,
+    BIDRun,
+    WorldInputs,
+    _record_apex,
+    loop_series,
+    run_loop,
+)
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.bid.swing import SWING_CLEARANCE
 from runlab.bid.terrain import Flat, SteppingStones
@@ -198,50 +221,25 @@ class WorldRun(BIDRun):
     events: dict = field(default_factory=dict)
 
 
-def _applied(f, s, foot, p: BIDParams, limits: LegLimits | None) -> tuple[np.ndarray, int, int]:
-    """The leg force the plant applies [N]: the plant's own (Eq. 29, push only,
-    :func:`runlab.bid.plant.applied_leg_force`), then the leg's limits; and whether the leg
-    was beyond its longest and the force at its cap."""
-    f = np.array(applied_leg_force(f[0], f[1], f[2], s[0], s[1], s[2], foot, p.projection))
-    if limits is None:
-        return f, 0, 0
-    if float(np.linalg.norm(foot - s[:3])) > limits.max_length:
-        return np.zeros(3), 1, 0
-    mag = float(np.linalg.norm(f))
-    if mag > limits.max_force:
-        return f * (limits.max_force / mag), 0, 1
-    return f, 0, 0
+def _limits(limits: LegLimits | None) -> tuple[float, float]:
+    """``(max_length, max_force)`` of :func:`runlab.bid.plant.limited_leg_force`."""
+    return NO_LIMITS if limits is None else (limits.max_length, limits.max_force)
 
 
 def _stance_step(s, h, ctrl, fe, p, limits, counts) -> np.ndarray:
-    """One RK4 step of the stance over ``h``; returns the commanded leg-force impulse [N s]
-    over it (Simpson's rule on the command at the RK nodes: exact for Eq. 28's polynomial)."""
+    """One RK4 step of the stance over ``h`` (:func:`runlab.bid.plant.stance_rk4`, the leg's
+    limits included); returns the commanded leg-force impulse [N s] over it (Simpson's rule
+    on the command at the RK nodes: exact for Eq. 28's polynomial)."""
     ts = ctrl.ts
-    foot = ctrl.foot
-    fb = ctrl.held_feedback  # sampled at the control tick, held over it
-    cmds = [ctrl.leg_force(ts) + fb, ctrl.leg_force(ts + 0.5 * h) + fb,
-            ctrl.leg_force(ts + h) + fb]  # fmt: skip
-    grav = np.array([0.0, 0.0, -p.g])
-    flags = np.zeros(2, int)
+    f_leg = np.array([ctrl.leg_force(ts), ctrl.leg_force(ts + 0.5 * h), ctrl.leg_force(ts + h)])
+    over, capped = stance_rk4(s, h, f_leg, ctrl.foot, fe, p.m, p.g, p.projection, _WORK,
+                              _limits(limits))  # fmt: skip
+    counts["leg_overstretched"] += int(over)
+    counts["force_capped"] += int(capped)
+    return h * (f_leg[0] + 4.0 * f_leg[1] + f_leg[2]) / 6.0
 
-    def deriv(x, f_cmd):
-        f, over, capped = _applied(f_cmd, x, foot, p, limits)
-        flags[0] |= over
-        flags[1] |= capped
-        return x[3:], (f + fe) / p.m + grav
 
-    v1, a1 = deriv(s, cmds[0])
-    s2 = np.concatenate([s[:3] + 0.5 * h * v1, s[3:] + 0.5 * h * a1])
-    v2, a2 = deriv(s2, cmds[1])
-    s3 = np.concatenate([s[:3] + 0.5 * h * v2, s[3:] + 0.5 * h * a2])
-    v3, a3 = deriv(s3, cmds[1])
-    s4 = np.concatenate([s[:3] + h * v3, s[3:] + h * a3])
-    v4, a4 = deriv(s4, cmds[2])
-    s[:3] += h * (v1 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0
-    s[3:] += h * (a1 + 2.0 * a2 + 2.0 * a3 + a4) / 6.0
-    counts["leg_overstretched"] += int(flags[0])
-    counts["force_capped"] += int(flags[1])
-    return h * (cmds[0] + 4.0 * cmds[1] + cmds[2]) / 6.0
+_WORK = np.zeros((5, 6))
 
 
 @dataclass
@@ -306,6 +304,9 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     if not s[2] > ground.height_at(s[0], s[1]):
         raise InvalidParameter("pos0[2]", s[2], f"> the ground there, "
                                f"{ground.height_at(s[0], s[1]):g} [m]")  # fmt: skip
+    if o.paper_feet:
+        return _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg,
+                               bounds, max_stances)  # fmt: skip
     n = round(duration / dt)
     t_grid = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t_grid)
@@ -351,8 +352,11 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
             for i in range(2):
                 feet.set_target(i, ctrl.target[i], ctrl.t_arrive[i])
         ctrl.held_feedback = ctrl.feedback(ctrl.ts, s) if ctrl.stance else np.zeros(3)
-        fc = ctrl.leg_force(ctrl.ts) + ctrl.held_feedback if ctrl.stance else np.zeros(3)
-        fa = _applied(fc, s, ctrl.foot, p, o.limits)[0] if ctrl.stance else np.zeros(3)
+        fc = ctrl.leg_force(ctrl.ts) if ctrl.stance else np.zeros(3)
+        fa = np.zeros(3)
+        if ctrl.stance:
+            fa = np.array(limited_leg_force(fc[0], fc[1], fc[2], s[0], s[1], s[2], ctrl.foot,
+                                            p.projection, *_limits(o.limits))[:3])  # fmt: skip
         _record(rec, t, s, ctrl, fc, fa, p)
         run.failure = tick_failure(run, ctrl, o, t, s, fa, nom[k], bnd)
         if run.failure is not None or k == n:
@@ -400,6 +404,47 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     if feet is not None:
         counts["swing_capped"], counts["swing_reach_held"] = feet.capped, feet.reach_held
     return _result(p, o, dt, rec, run, apexes[:n_ap], wall, nom, phi, cmd, fext)
+
+
+def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, bounds,
+                    max_stances) -> WorldRun:  # fmt: skip
+    """The world on the paper's flat floor with the paper's feet (``o.paper_feet``): the one
+    compiled loop (:func:`runlab.bid.simulate.run_loop`), the observer, the known force, the
+    stance feedback and the stop after ``max_stances`` its inputs."""
+    n = round(duration / dt)
+    noise = np.zeros((0, 3))
+    if o.observer_noise > 0.0:  # the observer's stream: one (3,) draw per tick
+        noise = o.observer_noise * np.random.default_rng(o.noise_seed).standard_normal((n + 1, 3))
+    world = WorldInputs(np.zeros(OB_SIZE), o.observer_tau, noise, NO_LIMITS, max_stances or 0,
+                        True)  # fmt: skip
+    ctrl = BIDController(p, joystick, first_leg=first_leg, dt=dt,
+                         stance_gains=tuple(o.stance_gains))  # fmt: skip
+    out = run_loop(p, ctrl, s, duration, dt, joystick, external_force, bounds, world)
+    series = loop_series(p, dt, out)
+    ns = out.stances
+    nt = ns + int(out.in_stance and out.st.shape[0] > ns)
+    st = series.pop("stances")
+    stances = {k: st[k] for k in ("t_td", "t_to", "leg", "foot", "plan", "td_state", "to_state",
+                                  "target2", "max_leg_length")}  # fmt: skip
+    stances["floor"] = np.full(ns, float(p.z_floor))
+    stances["kind"] = ["expected"] * ns
+    rows = out.st[:nt]
+    touchdowns = {"t": rows[:, ST_T_TD].copy(), "leg": rows[:, ST_LEG].astype(int),
+                  "foot": rows[:, ST_FOOT : ST_FOOT + 3].copy(), "kind": ["expected"] * nt}
+    counts = {"early": 0, "late": 0, "force_capped": int(out.counts[N_FORCE_CAPPED]),
+              "leg_overstretched": int(out.counts[N_OVERSTRETCHED]), "swing_capped": 0,
+              "swing_reach_held": 0, "foothold_held": 0}  # fmt: skip
+    failure = None
+    if out.status:
+        if out.status in PLAUSIBILITY_REASONS:
+            b = float(bounds.as_array()[out.status - min(PLAUSIBILITY_REASONS)])
+            failure = fail(out.status, out.t_fail, out.state, "",
+                           Plausibility.message(out.status, out.value, b))  # fmt: skip
+        else:
+            failure = fail(out.status, out.t_fail, out.state)
+    return WorldRun(**series, stances=stances, failure=failure, options=o,
+                    terrain=Flat(p.z_floor), force_estimate=out.rec[:, R_FHAT : R_FHAT + 3],
+                    touchdowns=touchdowns, events=counts)  # fmt: skip
 
 
 def _record(rec, t, s, ctrl, fc, fa, p):
