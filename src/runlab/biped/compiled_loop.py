@@ -38,7 +38,6 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.biped import kernel, sensing, task_law
-from runlab.biped.coordinates import LEG_JOINTS, TH, Y
 from runlab.biped.dynamics import (
     FLIGHT,
     BipedDynamics,
@@ -54,6 +53,7 @@ from runlab.biped.dynamics import (
 )  # fmt: skip
 from runlab.biped.equations import pin_all_terms as _pin_all_terms
 from runlab.biped.kernel import all_terms
+from runlab.biped.pose import POSE, pose_check, pose_message
 from runlab.biped.program import PROG, SLOT
 from runlab.biped.result import (
     BipedResult,
@@ -69,7 +69,6 @@ from runlab.biped.sensing import Sensing
 from runlab.errors import StepFailure
 from runlab.hybrid.failure import Failure
 from runlab.layout import codes, layout
-from runlab.units import deg
 
 #: The loop's state ``S``, shared by the compiled loop and Python.
 STATE = layout(
@@ -124,8 +123,9 @@ RESUME = (STAGE.control_at_tick, STAGE.after_unload, STAGE.after_event)
 RETURN = codes("Return", "done", "stopped", "failed", "need_control", "event", "need_torque")
 #: The events (``info[1]``): ``unload`` is the liftoff at a tick boundary.
 EVENT = codes("Event", "touchdown", "liftoff", "apex", "unload", "push")
-#: The failures (``info[1]``), their values in ``info[2:]``.
-FAIL = codes("Failure", "torque", "state", "strike", "pitch", "hip", "foot", "leg", "friction")
+#: The failures (``info[1]``), their values in ``info[2:]`` (``pose``: ``info[3:6]`` are
+#: :func:`~runlab.biped.pose.pose_check`'s value, leg and outcome).
+FAIL = codes("Failure", "torque", "state", "strike", "pose", "friction")
 
 
 class Models(NamedTuple):
@@ -399,28 +399,11 @@ def _segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense):
             dy = fe[mode, 1] - S[STATE.anchor + 1]
             S[STATE.drift] = max(S[STATE.drift], math.sqrt(dx * dx + dy * dy))
         info[2] = t
-        if abs(q[TH]) > max_pitch:
-            info[0], info[1], info[3] = RETURN.failed, FAIL.pitch, abs(q[TH])
-            break
-        if q[Y] < min_hip:
-            info[0], info[1], info[3] = RETURN.failed, FAIL.hip, q[Y]
-            break
-        bad_foot = False
-        for leg in range(2):
-            if leg != mode and fe[leg, 1] - ground_height(fe[leg, 0], ground) < -1e-6:
-                bad_foot = True
-        if bad_foot:
-            info[0], info[1] = RETURN.failed, FAIL.foot
-            break
-        bad_leg = -1
-        for leg in range(2):
-            d = q[LEG_JOINTS[leg][0]] - q[LEG_JOINTS[leg][1]]
-            if d < leg_margin or d > math.pi - leg_margin:
-                bad_leg = leg
-                info[4] = d
-                break
-        if bad_leg >= 0:
-            info[0], info[1], info[3] = RETURN.failed, FAIL.leg, bad_leg
+        outcome, value, leg = pose_check(q, fe, mode, ground, max_pitch, min_hip, leg_margin,
+                                         True)  # fmt: skip
+        if outcome != POSE.ok:
+            info[0], info[1], info[3], info[4], info[5] = (RETURN.failed, FAIL.pose, value, leg,
+                                                           outcome)  # fmt: skip
             break
         if mode != FLIGHT:
             if not acc_ok:
@@ -472,17 +455,8 @@ def _failure_message(code: int, info: np.ndarray, opt) -> tuple[str, str]:
         return "non_finite_state", "the state became non-finite"
     if code == FAIL.strike:
         return "swing_strike", f"swing foot {int(info[3])} hit the ground in stance"
-    if code == FAIL.pitch:
-        return "pitch_limit", (f"|pitch| = {deg(info[3]):.1f} deg > "
-                               f"{deg(opt.max_pitch):.0f} deg")  # fmt: skip
-    if code == FAIL.hip:
-        return "hip_too_low", f"hip height {info[3]:.3f} m < {opt.min_hip_height} m"
-    if code == FAIL.foot:
-        return "foot_below_ground", "a free foot is below the ground"
-    if code == FAIL.leg:
-        d = info[4]
-        return "leg_singular", (f"leg {int(info[3])} {'extended' if d < 1 else 'folded'} "
-                                f"(a - b = {d:.3f} rad)")  # fmt: skip
+    if code == FAIL.pose:
+        return pose_message(int(info[5]), float(info[3]), int(info[4]), opt)
     return "friction_exceeded", f"|lambda_x|/lambda_y = {info[3]:.2f} > mu = {opt.friction}"
 
 

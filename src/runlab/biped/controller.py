@@ -121,6 +121,7 @@ class SlipEmbeddingController:
         self._blends: list[Blend] = []  # of the two tasks, from the last reference switch
         self._ref_kind = REF_FLIGHT
         self._program: Program | None = None  # program(), until the next decision
+        self._last_reference: tuple | None = None  # (t, mode, program, COM reference)
         self._landing_force = self.p.landing_load * robot.total_mass * self.g  # [N]
         self.actuators = actuators or NO_LIMITS
         self._act = self.actuators.as_array()
@@ -416,7 +417,11 @@ class SlipEmbeddingController:
     def reference(self, t: float, mode: int) -> np.ndarray:
         """The COM position tracked at ``t`` [m]: the plan in stance, ballistic in flight
         (:func:`~runlab.biped.task_law.reference`)."""
-        return task_law.reference(self.current_program(), t, mode)
+        prog = self.current_program()
+        last = self._last_reference
+        if last is not None and last[0] == t and last[1] == mode and last[2] is prog:
+            return last[3]  # the control call's own (the same function at the same instant)
+        return task_law.reference(prog, t, mode)
 
     def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> None:
         """The decision that a control call may have to make first: the apex update of the
@@ -434,12 +439,17 @@ class SlipEmbeddingController:
         prog = self.current_program()
         try:
             if self.backend is Backend.COMPILED:  # one compiled call: terms and law
-                return task_law.control(prog, t, q, v, mode, self._tab)
-            terms = self._terms(q, v, self._model)
-            return task_law.torque(prog, t, q, v, mode, terms, self._tab)[0]
+                tau, base = task_law.control(prog, t, q, v, mode, self._tab)
+            else:
+                terms = self._terms(q, v, self._model)
+                tau, base = task_law.torque(prog, t, q, v, mode, terms, self._tab)
         except np.linalg.LinAlgError:
             raise StepFailure("task_singular", "the task-space matrix E1 S^T is singular",
                               time=t) from None  # fmt: skip
+        # The base path is the COM reference when it is the one the mode asks for.
+        if (mode != FLIGHT) == (prog.P[PROG.kind] != REF_FLIGHT):
+            self._last_reference = (t, mode, prog, base)
+        return tau
 
 
 def _ignore(kind: str, value: Any) -> None:

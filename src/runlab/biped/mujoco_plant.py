@@ -51,13 +51,13 @@ from runlab.biped.model import PlanarBiped, check_state
 from runlab.biped.mujoco_map import MujocoMap, coordinate_map  # noqa: F401 (re-exported)
 from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
+from runlab.biped.pose import pose_failure
 from runlab.biped.result import (
     ControlLog,
     add_apex,
     checked_torque,
     finish,
     new_result,
-    pose_failure,
     start_state,
     tell,
 )

@@ -175,29 +175,6 @@ class ControlLog:
         self.ref.append(self.reference(t, mode) if self.reference is not None else self.NO_REF)
 
 
-def pose_failure(q: np.ndarray, opt, gaps: np.ndarray | None = None,
-                 stance: int = FLIGHT) -> tuple[str, str] | None:  # fmt: skip
-    """``(reason, message)`` of the first pose failure, in order: ``pitch_limit``,
-    ``hip_too_low``, ``foot_below_ground`` (a foot other than ``stance`` more than 1 um
-    under the ground, from its ``gaps``; unchecked without them), ``leg_singular``."""
-    from runlab.biped.coordinates import LEG_JOINTS, TH, Y
-    from runlab.units import deg
-
-    if abs(q[TH]) > opt.max_pitch:
-        return "pitch_limit", (f"|pitch| = {deg(abs(q[TH])):.1f} deg > "
-                               f"{deg(opt.max_pitch):.0f} deg")  # fmt: skip
-    if q[Y] < opt.min_hip_height:
-        return "hip_too_low", f"hip height {q[Y]:.3f} m < {opt.min_hip_height} m"
-    if gaps is not None and any(g < -1e-6 for leg, g in enumerate(gaps) if leg != stance):
-        return "foot_below_ground", "a free foot is below the ground"
-    for leg, (ia, ib) in enumerate(LEG_JOINTS):
-        d = q[ia] - q[ib]
-        if d < opt.leg_margin or d > math.pi - opt.leg_margin:
-            return "leg_singular", (f"leg {leg} {'extended' if d < 1 else 'folded'} "
-                                    f"(a - b = {d:.3f} rad)")  # fmt: skip
-    return None
-
-
 def finish(res: BipedResult, n: int, t: float, q: np.ndarray, v: np.ndarray, mode: int,
            log: ControlLog | None, wall0: float) -> BipedResult:  # fmt: skip
     """Record the final state, trim the time series to ``n`` ticks and add the controller

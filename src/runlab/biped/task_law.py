@@ -227,7 +227,7 @@ def torque(prog, t, q, v, mode, terms, tab):
 def control(prog, t, q, v, mode, tab):
     """:func:`torque` on the compiled model (``tab``) at the measured state: the model terms
     and the law in one compiled call, for a caller in Python (a user's loop, MuJoCo's)."""
-    return torque(prog, t, q, v, mode, all_terms(q, v, tab), tab)[0]
+    return torque(prog, t, q, v, mode, all_terms(q, v, tab), tab)
 
 
 #: Stand-ins for the dense arrays of the plan kind not in use (numba types both arguments).
