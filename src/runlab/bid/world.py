@@ -52,13 +52,15 @@ RK4. With every extension off it reproduces :func:`runlab.bid.simulate`
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from runlab.bid.controller import BIDController
+from runlab.bid.controller import CS_LEG, CS_SIZE, CS_TARGET, BIDController, controller_params
+from runlab.bid.ground import ground_table
 from runlab.bid.observer import OB_SIZE, MomentumObserver
 from runlab.bid.params import BIDParams
 from runlab.bid.plant import (
@@ -74,10 +76,13 @@ from runlab.bid.simulate import (
     N_FORCE_CAPPED,
     N_OVERSTRETCHED,
     R_FHAT,
+    R_SIZE,
     ST_FOOT,
     ST_LEG,
     ST_T_TD,
+    ST_T_TO,
     BIDRun,
+    LoopOutput,
     WorldInputs,
     _record_apex,
     loop_series,
@@ -93,6 +98,7 @@ from runlab.bid.world_contact import (
     MESSAGES,
     NON_FINITE,
     REASONS,
+    STUBBED,
     fail,
     flight_event,
     tick_failure,
@@ -100,6 +106,18 @@ from runlab.bid.world_contact import (
 )
 from runlab.bid.world_controller import WorldController
 from runlab.bid.world_feet import SwingFeet
+from runlab.bid.world_loop import (
+    DETAIL,
+    EV,
+    KIND_NAMES,
+    ST_FLOOR,
+    ST_KIND,
+    TD,
+    WST_SIZE,
+    world_loop,
+)
+from runlab.bid.world_plan import WC
+from runlab.bid.world_swing import AHEAD_MAX, FT, foot_lift, past_capacity
 from runlab.errors import InvalidParameter
 from runlab.hybrid.failure import Failure
 from runlab.parameters import int_param, param, real, tuple_param, validate, vector
@@ -307,6 +325,10 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     if o.paper_feet:
         return _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg,
                                bounds, max_stances)  # fmt: skip
+    table = ground_table(ground) if o.stones is None else None
+    if table is not None:
+        return _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick,
+                                 external_force, first_leg, bounds, max_stances)  # fmt: skip
     n = round(duration / dt)
     t_grid = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t_grid)
@@ -445,6 +467,91 @@ def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, 
     return WorldRun(**series, stances=stances, failure=failure, options=o,
                     terrain=Flat(p.z_floor), force_estimate=out.rec[:, R_FHAT : R_FHAT + 3],
                     touchdowns=touchdowns, events=counts)  # fmt: skip
+
+
+def _observer_noise(o: WorldOptions, n: int) -> np.ndarray:
+    """The observer's noise stream: one (3,) draw per tick (as
+    :meth:`MomentumObserver.measure`), or (0, 3) without noise."""
+    if o.observer_noise > 0.0:
+        return o.observer_noise * np.random.default_rng(o.noise_seed).standard_normal((n + 1, 3))
+    return np.zeros((0, 3))
+
+
+def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, external_force,
+                      first_leg, bounds, max_stances) -> WorldRun:  # fmt: skip
+    """The world with swinging feet on a :class:`Flat` or :class:`Steps` ground (known or
+    not) and any leg limits: the compiled loop of :mod:`runlab.bid.world_loop`."""
+    n = round(duration / dt)
+    t_grid = np.arange(n + 1) * dt
+    cmd = sample_joystick(joystick, t_grid)
+    nom, phi = integrate_joystick(cmd, dt, s[:2], 0.0)
+    fext = sample_force(external_force, t_grid)
+    cp = controller_params(p, "predicted", tuple(o.stance_gains))
+    cs = np.zeros(CS_SIZE)
+    cs[CS_LEG] = first_leg
+    for i in range(2):
+        cs[CS_TARGET + 2 * i : CS_TARGET + 2 * i + 2] = s[:2]
+    wc = np.zeros(WC.size)
+    wc[WC.target_z : WC.target_z + 2] = z0
+    wc[WC.floor] = p.z_floor
+    wc[WC.belief] = z0
+    ft = np.zeros((2, FT.size))
+    for i in range(2):  # both feet lift off at 0 from the origin (as SwingFeet's start)
+        foot_lift(ft, i, 0.0)
+    ahead = np.zeros((2, 2, AHEAD_MAX))
+    past = np.zeros((2, 2, past_capacity(dt)))
+    lim = o.limits
+    swing_lim = (math.inf, math.inf) if lim is None else (lim.max_length, lim.max_swing_speed)
+    ms = int(duration / p.T_s) + 4
+    rec = np.zeros((R_SIZE, n + 1)).T
+    st = np.zeros((ms, WST_SIZE))
+    tds = np.zeros((ms + 1, TD.size))
+    ap = np.zeros((ms, 4))
+    counts = np.zeros(len(EV), np.int64)
+    fail_state = np.zeros(6)
+    detail = np.zeros(DETAIL.size)
+    t0 = time.perf_counter()
+    kk, ns, ntd, na, status, t_fail, value = world_loop(
+        s, dt, n, nom, cmd, phi, fext, cs, wc, cp, p.projection, table.edges, table.heights,
+        table.projectable, o.known, o.swing_clearance, swing_lim, _limits(lim), ft, ahead, past,
+        np.zeros(OB_SIZE), o.observer_tau, _observer_noise(o, n), bounds.as_array(),
+        max_stances or 0, rec, st, tds, ap, counts, fail_state, detail)  # fmt: skip
+    wall = time.perf_counter() - t0
+    nc = ns - int(ns > 0 and st[ns - 1, ST_T_TO] == 0.0)  # the last stance took off or not
+    out = LoopOutput(t_grid, nom, phi, cmd, fext, rec[:kk], st, nc, False, ap[:na], counts,
+                     status, t_fail, value, fail_state, wall)  # fmt: skip
+    series = loop_series(p, dt, out)
+    series["stances"]["floor"] = st[:nc, ST_FLOOR].copy()
+    series["stances"]["kind"] = [KIND_NAMES[int(c)] for c in st[:nc, ST_KIND]]
+    touchdowns = {"t": tds[:ntd, TD.t].copy(), "leg": tds[:ntd, TD.leg].astype(int),
+                  "foot": tds[:ntd, TD.foot : TD.foot + 3].copy(),
+                  "kind": [KIND_NAMES[int(c)] for c in tds[:ntd, TD.kind]]}  # fmt: skip
+    events = {name: int(counts[i]) for i, name in enumerate(EV._fields)}
+    events["foothold_held"] = int(wc[WC.held])
+    return WorldRun(**series, failure=_loop_failure(status, t_fail, fail_state, value, detail,
+                                                    bounds),
+                    options=o, terrain=ground, force_estimate=rec[:kk, R_FHAT : R_FHAT + 3],
+                    touchdowns=touchdowns, events=events)  # fmt: skip
+
+
+def _loop_failure(status, t, state, value, detail, bounds) -> Failure | None:
+    """The failure of a compiled world run, with the message the Python loop gives."""
+    if not status:
+        return None
+    if status in PLAUSIBILITY_REASONS:
+        b = float(bounds.as_array()[status - min(PLAUSIBILITY_REASONS)])
+        return fail(status, t, state, "", Plausibility.message(status, value, b))
+    if status != STUBBED:
+        return fail(status, t, state)
+    i = int(detail[DETAIL.foot])
+    x, y, z = detail[DETAIL.pos : DETAIL.pos + 3]
+    cm = 100 * float(detail[DETAIL.depth])
+    if detail[DETAIL.which] == 1.0:
+        text = f" (foot {i} at ({x:.4g}, {y:.4g}, {z:.4g}) m, {cm:.3g} cm under the ground)"
+    else:
+        text = (f" (the landing foot {i} at ({x:.4g}, {y:.4g}, {z:.4g}) m, into the face of "
+                f"a step {cm:.3g} cm above it)")
+    return fail(status, t, state, text)
 
 
 def _record(rec, t, s, ctrl, fc, fa, p):

@@ -1,0 +1,378 @@
+"""The compiled world loop: BID with swinging feet, contact with the real ground, known and
+unforeseen step terrain and the leg's limits (:func:`runlab.bid.world.simulate_world` with a
+:class:`~runlab.bid.terrain.Flat` or :class:`~runlab.bid.terrain.Steps` ground and no stepping
+stones).
+
+It is the Python world loop (``runlab.bid.world``, ``world_contact``) step for step on the
+compiled controller of :mod:`runlab.bid.world_plan`, the feet of :mod:`runlab.bid.world_swing`
+and the plant of :mod:`runlab.bid.plant`, so it gives the same numbers:
+
+- a tick moves the swing feet to it, samples the observer, re-plans in flight (the feet
+  re-aim), records, and fails on a stubbed swing foot or an implausible tick;
+- in flight a step ends at the planned touchdown (the guard on the planned floor), or at the
+  landing foot's first contact with the real ground (a bisection: an early touchdown, or a
+  stub into a step's face); a foot still above the ground there falls on with the body (a
+  late touchdown);
+- in stance one RK4 step of the leg force (the leg's limits included) per tick.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from runlab._jit import jit, jit_inline
+from runlab.bid.controller import (
+    CP_G,
+    CP_M,
+    CP_T_S,
+    CS_FB,
+    CS_FEET,
+    CS_FHAT,
+    CS_FOOT,
+    CS_LEG,
+    CS_PHASE,
+    CS_PLAN,
+    CS_PV,
+    CS_T_ARRIVE,
+    CS_TARGET,
+    CS_TICK,
+    CS_TS,
+    STANCE,
+    commanded_leg_force,
+    controller_advance,
+)
+from runlab.bid.ground import ground_height
+from runlab.bid.observer import OB_F_HAT, observer_update
+from runlab.bid.planner import PV_TARGET2
+from runlab.bid.plant import flight_advance, limited_leg_force, stance_rk4, touchdown_within
+from runlab.bid.plausibility import plausibility_status
+from runlab.bid.simulate import (
+    R_CMP,
+    R_FAPP,
+    R_FCMD,
+    R_FEET,
+    R_FHAT,
+    R_LEG,
+    R_PHASE,
+    R_STATE,
+    R_TARGETS,
+    ST_FOOT,
+    ST_LEG,
+    ST_MAXLEG,
+    ST_PLAN,
+    ST_T_TD,
+    ST_T_TO,
+    ST_TARGET2,
+    ST_TD,
+    ST_TO,
+    _record_apex,
+)
+from runlab.bid.world_contact import (
+    COM_BELOW_GROUND,
+    CONTACT_TOL,
+    NON_FINITE,
+    RISER_DEPTH,
+    STUBBED,
+)
+from runlab.bid.world_plan import WC, world_control, world_guard, world_touchdown
+from runlab.bid.world_swing import (
+    FT,
+    feet_advance,
+    foot_at,
+    foot_attach,
+    foot_lift,
+    foot_plant,
+    foot_set_target,
+)
+from runlab.layout import codes, layout
+
+#: Touchdown kinds (``WorldRun.touchdowns["kind"]``).
+KIND = codes("TouchdownKind", "expected", "early", "late")
+KIND_NAMES = ("expected", "early", "late")
+#: Per touchdown: time, leg, foot (3), kind.
+TD = layout("Touchdown", t=1, leg=1, foot=3, kind=1)
+#: Counts of the world's events, in ``WorldRun.events``' order.
+EV = codes("WorldEvents", "early", "late", "force_capped", "leg_overstretched", "swing_capped",
+           "swing_reach_held", "foothold_held")  # fmt: skip
+#: Columns of a world stance beyond the loop's ``ST_*``: its floor and kind.
+ST_FLOOR = ST_MAXLEG + 1
+ST_KIND = ST_MAXLEG + 2
+WST_SIZE = ST_MAXLEG + 3
+#: Detail of a stub: which (1 a swing foot at a tick, 2 the landing foot), the foot, where,
+#: how deep.
+DETAIL = layout("StubDetail", which=1, foot=1, pos=3, depth=1)
+
+
+@jit_inline
+def _ballistic(s, tau, fe, m, g):
+    """CoM position ``tau`` [s] into a flight step from ``s`` (``world_contact.ballistic``)."""
+    ax = fe[0] / m - 0.0
+    ay = fe[1] / m - 0.0
+    az = fe[2] / m - g
+    return (s[0] + s[3] * tau + 0.5 * ax * tau * tau, s[1] + s[4] * tau + 0.5 * ay * tau * tau,
+            s[2] + s[5] * tau + 0.5 * az * tau * tau)  # fmt: skip
+
+
+@jit
+def _gap(ft, ahead, past, leg, t, tau, s, fe, m, g, know, clearance, lim, dt, edges, heights):
+    cx, cy, cz = _ballistic(s, tau, fe, m, g)
+    x, _, z, _, _ = foot_at(ft, ahead, past, leg, t + tau, cx, cy, cz, know, clearance, lim, dt)
+    return z - ground_height(edges, heights, x)
+
+
+@jit
+def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges,
+                   heights):  # fmt: skip
+    """Earliest ``tau`` in ``(0, h]`` at which the landing foot meets the ground, and how
+    deep under it it is just after (``world_contact.first_contact``): ``(-1, 0)``: none."""
+    gp = _gap(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges, heights)
+    if gp >= -CONTACT_TOL:
+        return -1.0, 0.0
+    lo = 0.0
+    hi = h
+    for _ in range(48):
+        mid = 0.5 * (lo + hi)
+        gm = _gap(ft, ahead, past, leg, t, mid, s, fe, m, g, know, clearance, lim, dt, edges,
+                  heights)  # fmt: skip
+        if gm >= -CONTACT_TOL:
+            lo = mid
+        else:
+            hi = mid
+            gp = gm
+    return hi, -gp
+
+
+@jit
+def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges, heights,
+               projectable, know, clearance, lim, limits, ft, ahead, past, ob, tau_ob, noise,
+               bounds, max_stances, rec, st, tds, ap, counts, fail_state, detail):  # fmt: skip
+    """Run the world over ``nsteps`` ticks, recording into ``rec`` (``R_*``), ``st``
+    (``ST_*`` and ``ST_FLOOR``, ``ST_KIND``), ``tds`` (:data:`TD`), ``ap`` and ``counts``
+    (:data:`EV`). Returns ``(recorded ticks, stances, touchdowns, apexes, status, t_fail,
+    value)``; ``fail_state`` and ``detail`` (:data:`DETAIL`) describe a failure."""
+    m = cp[CP_M]
+    g = cp[CP_G]
+    work = np.zeros((5, 6))
+    f_leg = np.zeros((3, 3))
+    impulse = np.zeros(3)
+    ns = 0  # stances recorded (the last one complete once it took off)
+    ntd = 0
+    na = 0
+    kk = 0
+    for k in range(nsteps + 1):
+        t = k * dt
+        feet_advance(ft, ahead, past, t, s[0], s[1], s[2], know, edges, heights, clearance, lim,
+                     dt, counts, EV.swing_capped, EV.swing_reach_held)  # fmt: skip
+        for i in range(2):
+            for j in range(3):
+                cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
+        if tau_ob > 0.0:
+            vx, vy, vz = s[3], s[4], s[5]
+            if noise.shape[0] > 0:
+                vx += noise[k, 0]
+                vy += noise[k, 1]
+                vz += noise[k, 2]
+            observer_update(ob, m, g, tau_ob, dt, vx, vy, vz, impulse)
+            for i in range(3):
+                cs[CS_FHAT + i] = ob[OB_F_HAT + i]
+        cs[CS_TICK] = t
+        cs[CS_TICK + 1] = nom[k, 0]
+        cs[CS_TICK + 2] = nom[k, 1]
+        cs[CS_TICK + 3] = cmd[k, 0]
+        cs[CS_TICK + 4] = cmd[k, 1]
+        cs[CS_TICK + 5] = phi[k]
+        cs[CS_TICK + 6] = cmd[k, 2]
+        status = world_control(cs, wc, cp, t, s, know, edges, heights, projectable)
+        if status != 0:
+            fail_state[:] = s
+            return kk, ns, ntd, na, status, t, math.nan
+        stance = cs[CS_PHASE] == STANCE
+        leg = int(cs[CS_LEG])
+        if not stance:
+            for i in range(2):
+                foot_set_target(ft, ahead, i, cs[CS_TARGET + 2 * i], cs[CS_TARGET + 2 * i + 1],
+                                wc[WC.target_z + i], cs[CS_T_ARRIVE + i], know, edges, heights,
+                                clearance, dt)  # fmt: skip
+        plan = cs[CS_PLAN : CS_PLAN + 17]
+        pz, px, py = plan[0:5], plan[5:11], plan[11:17]
+        fh = cs[CS_FHAT : CS_FHAT + 3]
+        fb = cs[CS_FB : CS_FB + 3]
+        foot = cs[CS_FOOT : CS_FOOT + 3]
+        # ---- record
+        for i in range(6):
+            rec[k, R_STATE + i] = s[i]
+        rec[k, R_PHASE] = cs[CS_PHASE]
+        rec[k, R_LEG] = leg
+        for i in range(6):
+            rec[k, R_FEET + i] = cs[CS_FEET + i]
+        for i in range(4):
+            rec[k, R_TARGETS + i] = cs[CS_TARGET + i]
+        for i in range(3):
+            rec[k, R_FHAT + i] = cs[CS_FHAT + i]
+        fax = fay = faz = 0.0
+        fcx = fcy = fcz = 0.0
+        if stance:
+            fcx, fcy, fcz = commanded_leg_force(cs[CS_TS], pz, px, py, m, g, fh, fb)
+            fax, fay, faz, _, _ = limited_leg_force(fcx, fcy, fcz, s[0], s[1], s[2], foot,
+                                                    projection, limits[0], limits[1])  # fmt: skip
+        rec[k, R_FCMD] = fcx
+        rec[k, R_FCMD + 1] = fcy
+        rec[k, R_FCMD + 2] = fcz
+        rec[k, R_FAPP] = fax
+        rec[k, R_FAPP + 1] = fay
+        rec[k, R_FAPP + 2] = faz
+        if stance and faz > 1e-9 * m * g:
+            hh = (s[2] - wc[WC.floor]) / faz
+            rec[k, R_CMP] = s[0] - fax * hh
+            rec[k, R_CMP + 1] = s[1] - fay * hh
+        else:
+            rec[k, R_CMP] = cs[CS_TARGET + 2 * leg]
+            rec[k, R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
+        kk = k + 1
+        # ---- a stubbed swing foot, an implausible tick
+        for i in range(2):
+            if ft[i, FT.swinging] == 0.0 or ft[i, FT.attached] != 0.0:
+                continue
+            depth = ground_height(edges, heights, ft[i, FT.pos]) - ft[i, FT.pos + 2]
+            if depth > CONTACT_TOL:
+                fail_state[:] = s
+                detail[DETAIL.which] = 1.0
+                detail[DETAIL.foot] = i
+                for j in range(3):
+                    detail[DETAIL.pos + j] = ft[i, FT.pos + j]
+                detail[DETAIL.depth] = depth
+                return kk, ns, ntd, na, STUBBED, t, math.nan
+        status, bad = plausibility_status(s[0], s[1], s[2], cs, CS_FEET, fax, fay, faz,
+                                          nom[k, 0], nom[k, 1], bounds)  # fmt: skip
+        if status != 0:
+            fail_state[:] = s
+            return kk, ns, ntd, na, status, t, bad
+        if k == nsteps:
+            break
+        # ---- plant over [t, t + dt]
+        fe = fext[k]
+        impulse[:] = 0.0
+        rem = dt
+        tt = t
+        while rem > 1e-14:
+            if cs[CS_PHASE] != STANCE:
+                leg = int(cs[CS_LEG])
+                az = fe[2] / m - g
+                kind = KIND.expected
+                if ft[leg, FT.attached] != 0.0:  # falling on with the body
+                    ox, oz = ft[leg, FT.offset], ft[leg, FT.offset + 2]
+                    gz = ground_height(edges, heights, s[0] + ox)
+                    tau = touchdown_within(s[2], s[5], az, gz - oz, rem)
+                    kind = KIND.late
+                else:
+                    tau = touchdown_within(s[2], s[5], az, world_guard(cs, wc, cp, s), rem)
+                    tc, depth = _first_contact(ft, ahead, past, leg, tt, rem if tau < 0.0 else tau,
+                                               s, fe, m, g, know, clearance, lim, dt, edges,
+                                               heights)  # fmt: skip
+                    if not (tc < 0.0 or (tau >= 0.0 and tc >= tau - 1e-9)):
+                        if depth <= RISER_DEPTH:  # down onto higher ground: stance there
+                            tau = tc
+                            kind = KIND.early
+                        else:  # into the face of a step
+                            cx, cy, cz = _ballistic(s, tc, fe, m, g)
+                            x, y, z, _, _ = foot_at(ft, ahead, past, leg, tt + tc, cx, cy, cz,
+                                                    know, clearance, lim, dt)  # fmt: skip
+                            fail_state[:] = s
+                            detail[DETAIL.which] = 2.0
+                            detail[DETAIL.foot] = leg
+                            detail[DETAIL.pos] = x
+                            detail[DETAIL.pos + 1] = y
+                            detail[DETAIL.pos + 2] = z
+                            detail[DETAIL.depth] = depth
+                            return kk, ns, ntd, na, STUBBED, tt + tc, math.nan
+                h = rem if tau < 0.0 else tau
+                na = _record_apex(ap, na, tt, s, fe, m, g, h)
+                flight_advance(s, h, fe, m, g)
+                tt += h
+                rem -= h
+                if tau < 0.0:
+                    break
+                # the landing foot: a touchdown where it is, or on down with the body
+                x, y, z, _, _ = foot_at(ft, ahead, past, leg, tt, s[0], s[1], s[2], know,
+                                        clearance, lim, dt)  # fmt: skip
+                gz = ground_height(edges, heights, x)
+                if z - gz > CONTACT_TOL:
+                    foot_attach(ft, leg, x - s[0], y - s[1], z - s[2])
+                else:
+                    row = tds[ntd]
+                    row[TD.t] = tt
+                    row[TD.leg] = leg
+                    row[TD.foot] = x
+                    row[TD.foot + 1] = y
+                    row[TD.foot + 2] = gz
+                    row[TD.kind] = kind
+                    ntd += 1
+                    if kind == KIND.early:
+                        counts[EV.early] += 1
+                    elif kind == KIND.late:
+                        counts[EV.late] += 1
+                    foot_plant(ft, leg, x, y, gz)
+                    status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, edges, heights)
+                    if status != 0:
+                        fail_state[:] = s
+                        return kk, ns, ntd, na, status, tt, math.nan
+                    other = 1 - leg
+                    foot_set_target(ft, ahead, other, cs[CS_TARGET + 2 * other],
+                                    cs[CS_TARGET + 2 * other + 1], wc[WC.target_z + other],
+                                    cs[CS_T_ARRIVE + other], know, edges, heights, clearance,
+                                    dt)  # fmt: skip
+                    r = st[ns]
+                    r[ST_T_TD] = tt
+                    r[ST_LEG] = leg
+                    for j in range(3):
+                        r[ST_FOOT + j] = cs[CS_FOOT + j]
+                    for j in range(17):
+                        r[ST_PLAN + j] = cs[CS_PLAN + j]
+                    for j in range(6):
+                        r[ST_TD + j] = s[j]
+                    r[ST_TARGET2] = cs[CS_PV + PV_TARGET2]
+                    r[ST_TARGET2 + 1] = cs[CS_PV + PV_TARGET2 + 1]
+                    r[ST_FLOOR] = gz
+                    r[ST_KIND] = kind
+                    r[ST_MAXLEG] = 0.0
+                    ns += 1
+            else:
+                ts = cs[CS_TS]
+                h = min(rem, cp[CP_T_S] - ts)
+                for j in range(3):
+                    fx, fy, fz = commanded_leg_force(ts + 0.5 * j * h, pz, px, py, m, g, fh, fb)
+                    f_leg[j, 0] = fx
+                    f_leg[j, 1] = fy
+                    f_leg[j, 2] = fz
+                over, capped = stance_rk4(s, h, f_leg, foot, fe, m, g, projection, work, limits)
+                counts[EV.leg_overstretched] += int(over)
+                counts[EV.force_capped] += int(capped)
+                for i in range(3):  # Simpson's rule: exact for Eq. 28's polynomial
+                    impulse[i] += h * (f_leg[0, i] + 4.0 * f_leg[1, i] + f_leg[2, i]) / 6.0
+                tt += h
+                rem -= h
+                r = st[ns - 1]
+                d = math.sqrt((s[0] - foot[0]) ** 2 + (s[1] - foot[1]) ** 2
+                              + (s[2] - foot[2]) ** 2)  # fmt: skip
+                r[ST_MAXLEG] = max(r[ST_MAXLEG], d)
+                if controller_advance(cs, cp, tt, h):
+                    wc[WC.k] += 1.0
+                    r[ST_T_TO] = tt
+                    for j in range(6):
+                        r[ST_TO + j] = s[j]
+                    foot_lift(ft, 1 - int(cs[CS_LEG]), tt)
+            finite = True
+            for i in range(6):
+                finite = finite and math.isfinite(s[i])
+            if not finite:
+                fail_state[:] = s
+                return kk, ns, ntd, na, NON_FINITE, tt, math.nan
+            if s[2] <= ground_height(edges, heights, s[0]):
+                fail_state[:] = s
+                return kk, ns, ntd, na, COM_BELOW_GROUND, tt, math.nan
+        if max_stances > 0 and wc[WC.k] >= max_stances:
+            break
+    return kk, ns, ntd, na, 0, math.nan, math.nan
+

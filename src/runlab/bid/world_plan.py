@@ -1,0 +1,233 @@
+"""Compiled BID controller of the world loop beyond the flat floor: per-stance floors, the
+foothold held on its known floor, and stances planned around the foot where it landed.
+
+The kernels are :class:`runlab.bid.world_controller.WorldController`'s decisions (without
+stepping stones) on the controller state ``cs`` of :mod:`runlab.bid.controller` plus the
+world's part ``wc`` (layout :data:`WC`), around the compiled planner
+(:func:`runlab.bid.planner.preview_general`: floors ``zf1, zf2, zf3``, the known force
+``f_hat`` as an acceleration, explicit CoM targets at TD2 and TD3). The map the controller
+knows is a :mod:`runlab.bid.ground` table; on unforeseen ground (``know`` False) it believes
+the floor of its last stance.
+"""
+
+from __future__ import annotations
+
+from runlab._jit import jit, jit_inline
+from runlab.bid.controller import (
+    CP_D_MIN,
+    CP_DZ_APEX,
+    CP_DZ_TD,
+    CP_G,
+    CP_KD,
+    CP_KP,
+    CP_M,
+    CP_N_CMP,
+    CP_SWAY,
+    CP_T_S,
+    CS_FB,
+    CS_FEET,
+    CS_FHAT,
+    CS_FOOT,
+    CS_LEG,
+    CS_PHASE,
+    CS_PLAN,
+    CS_PV,
+    CS_T_ARRIVE,
+    CS_TARGET,
+    CS_TICK,
+    CS_TS,
+    STANCE,
+    feedback_force,
+)
+from runlab.bid.flight import touchdown_height
+from runlab.bid.ground import ground_height, ground_margin, ground_project
+from runlab.bid.planner import (
+    PV_DT_TD1,
+    PV_FOOT1,
+    PV_FOOT2,
+    PV_PX1,
+    PV_PY1,
+    PV_PZ1,
+    PV_SIZE,
+    PV_T_TD2,
+    PV_TARGET2,
+    PV_TARGET3,
+    preview_general,
+)
+from runlab.bid.world_controller import FLOOR_INSET
+from runlab.layout import layout
+
+#: The world's controller state: the floors of both foot targets, the floor under the
+#: stance, the believed ground (unforeseen terrain), the held floor of the coming landing
+#: (and whether there is one), the index of the next stance, the held flight ticks.
+WC = layout("WorldControl", target_z=2, floor=1, belief=1, next_floor=1, has_next=1, k=1,
+            held=1)  # fmt: skip
+
+
+@jit_inline
+def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
+    """One preview from ``s`` on the floors ``z1, z2, z3`` (``WorldController._run``): the
+    joystick extrapolated from the last tick at its held input."""
+    m = cp[CP_M]
+    ax = cs[CS_FHAT] / m
+    ay = cs[CS_FHAT + 1] / m
+    az = cs[CS_FHAT + 2] / m
+    t0 = cs[CS_TICK]
+    kk = t - t0
+    nx, ny, vx, vy = cs[CS_TICK + 1], cs[CS_TICK + 2], cs[CS_TICK + 3], cs[CS_TICK + 4]
+    phi, yaw = cs[CS_TICK + 5], cs[CS_TICK + 6]
+    side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
+    return preview_general(
+        s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nx + vx * kk, ny + vy * kk, vx, vy,
+        phi + yaw * kk, yaw, side, cp[CP_T_S], cp[CP_G], z1, z2, z3, cp[CP_DZ_APEX],
+        cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_SWAY], int(cp[CP_N_CMP]), ax, ay, az, explicit, tx2,
+        ty2, tx3, ty3, cs[CS_PV : CS_PV + PV_SIZE],
+    )  # fmt: skip
+
+
+@jit
+def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y):
+    """Preview on the floors ``z1, z2, z3``; with ``held``, re-targeted so that stance 1's
+    mean CMP is at ``(f1x, f1y)`` [m] (``WorldController.plan_from`` with ``foot1``: the feet
+    are affine in the CoM target at TD2, so one extra plan gives the exact slope)."""
+    status = _run(cs, cp, s, t, at_td, z1, z2, z3, False, 0.0, 0.0, 0.0, 0.0)
+    if status or not held:
+        return status
+    pv = cs[CS_PV : CS_PV + PV_SIZE]
+    b0, b1, b2, b3 = pv[PV_TARGET2], pv[PV_TARGET2 + 1], pv[PV_TARGET3], pv[PV_TARGET3 + 1]
+    f0x, f0y = pv[PV_FOOT1], pv[PV_FOOT1 + 1]
+    status = _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + 1.0, b1 + 1.0, b2 + 0.0,
+                  b3 + 0.0)  # fmt: skip
+    if status:
+        return status
+    d2x = pv[PV_FOOT1] - f0x
+    d2y = pv[PV_FOOT1 + 1] - f0y
+    status = _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + 0.0, b1 + 0.0, b2 + 1.0,
+                  b3 + 1.0)  # fmt: skip
+    if status:
+        return status
+    return _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + (f1x - f0x) / d2x,
+                b1 + (f1y - f0y) / d2y, b2, b3)  # fmt: skip
+
+
+@jit_inline
+def _floors(cs, wc, know, edges, heights):
+    """Floors under stance 1, stance 2 and at TD3, as the controller knows them."""
+    if not know:
+        b = wc[WC.belief]
+        return b, b, b
+    leg = int(cs[CS_LEG])
+    other = 1 - leg
+    if wc[WC.has_next] != 0.0:  # chosen when the last stance was planned, held for the flight
+        z1 = wc[WC.next_floor]
+    else:
+        z1 = ground_height(edges, heights, cs[CS_TARGET + 2 * leg])
+    if cs[CS_PHASE] == STANCE:
+        z1 = wc[WC.floor]
+    return (z1, ground_height(edges, heights, cs[CS_TARGET + 2 * other]),
+            ground_height(edges, heights, cs[CS_PV + PV_TARGET3]))  # fmt: skip
+
+
+@jit_inline
+def _set_targets(cs, t):
+    leg = int(cs[CS_LEG])
+    other = 1 - leg
+    cs[CS_TARGET + 2 * leg] = cs[CS_PV + PV_FOOT1]
+    cs[CS_TARGET + 2 * leg + 1] = cs[CS_PV + PV_FOOT1 + 1]
+    cs[CS_TARGET + 2 * other] = cs[CS_PV + PV_FOOT2]
+    cs[CS_TARGET + 2 * other + 1] = cs[CS_PV + PV_FOOT2 + 1]
+    cs[CS_T_ARRIVE + leg] = t + cs[CS_PV + PV_DT_TD1]
+    cs[CS_T_ARRIVE + other] = cs[CS_PV + PV_T_TD2]
+
+
+@jit
+def world_control(cs, wc, cp, t, s, know, edges, heights, projectable):
+    """A control tick at ``t`` [s]: in flight re-plan on the floors of the known map (looked
+    up at the previewed feet, iterated to a fixed point, at most four plans) and hold the
+    coming foot target on its floor, ``FLOOR_INSET`` from its edges (``WorldController.
+    preview`` and ``control``); in stance sample the stance feedback. Returns the status."""
+    leg = int(cs[CS_LEG])
+    if cs[CS_PHASE] == STANCE:
+        pv = cs[CS_PLAN : CS_PLAN + 17]
+        fx, fy, fz = feedback_force(cs[CS_TS], pv[0:5], pv[5:11], pv[11:17], s, cp[CP_M],
+                                    cp[CP_KP], cp[CP_KD])  # fmt: skip
+        cs[CS_FB] = fx
+        cs[CS_FB + 1] = fy
+        cs[CS_FB + 2] = fz
+        return 0
+    for i in range(3):
+        cs[CS_FB + i] = 0.0
+    z1, z2, z3 = _floors(cs, wc, know, edges, heights)
+    status = 0
+    for _ in range(4):
+        status = plan_from(cs, cp, s, t, False, z1, z2, z3, False, 0.0, 0.0)
+        if status or not know:
+            break
+        _set_targets(cs, t)
+        n1, n2, n3 = _floors(cs, wc, know, edges, heights)
+        if n1 == z1 and n2 == z2 and n3 == z3:
+            break
+        z1, z2, z3 = n1, n2, n3
+    if status == 0 and know and projectable:
+        fx, fy = cs[CS_PV + PV_FOOT1], cs[CS_PV + PV_FOOT1 + 1]
+        if not (abs(ground_height(edges, heights, fx) - z1) <= 1e-12
+                and ground_margin(edges, fx) >= FLOOR_INSET):  # fmt: skip
+            gx = ground_project(edges, heights, fx, z1, FLOOR_INSET)
+            # numpy.allclose(g, f, atol=0): the held point differs from the foot target
+            if not (abs(gx - fx) <= 0.0 + 1e-05 * abs(fx)):
+                wc[WC.held] += 1.0
+                status = plan_from(cs, cp, s, t, False, z1, z2, z3, True, gx, fy)
+    if status:
+        return status
+    _set_targets(cs, t)
+    wc[WC.target_z + leg] = z1
+    wc[WC.target_z + 1 - leg] = z2
+    return 0
+
+
+@jit_inline
+def world_guard(cs, wc, cp, s):
+    """Touchdown height [m] of the flight guard (Eq. 7 on stance 1's floor, under the
+    effective gravity ``g - f_hat_z / m``)."""
+    zf = wc[WC.target_z + int(cs[CS_LEG])]
+    ge = cp[CP_G] - cs[CS_FHAT + 2] / cp[CP_M]
+    return zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], ge)
+
+
+@jit
+def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, edges, heights):
+    """Start stance at ``t`` [s] on ``floor`` [m] with the foot where it landed, ``(fx, fy)``
+    [m]: the stance is planned around it (``WorldController.touchdown``). Returns the
+    planner's status."""
+    if not know:
+        wc[WC.belief] = floor
+        z2 = z3 = floor
+    else:
+        _, z2, z3 = _floors(cs, wc, know, edges, heights)
+    status = plan_from(cs, cp, s, t, True, floor, z2, z3, True, fx, fy)
+    if status:
+        return status
+    leg = int(cs[CS_LEG])
+    other = 1 - leg
+    if know:
+        wc[WC.next_floor] = ground_height(edges, heights, cs[CS_TARGET + 2 * other])
+        wc[WC.has_next] = 1.0
+    pv = cs[CS_PV : CS_PV + PV_SIZE]
+    for j in range(5):
+        cs[CS_PLAN + j] = pv[PV_PZ1 + j]
+    for j in range(6):
+        cs[CS_PLAN + 5 + j] = pv[PV_PX1 + j]
+        cs[CS_PLAN + 11 + j] = pv[PV_PY1 + j]
+    cs[CS_FOOT] = fx
+    cs[CS_FOOT + 1] = fy
+    cs[CS_FOOT + 2] = floor
+    wc[WC.floor] = floor
+    cs[CS_TARGET + 2 * other] = pv[PV_FOOT2]
+    cs[CS_TARGET + 2 * other + 1] = pv[PV_FOOT2 + 1]
+    wc[WC.target_z + other] = z2
+    cs[CS_T_ARRIVE + other] = pv[PV_T_TD2]
+    for j in range(3):
+        cs[CS_FEET + 3 * leg + j] = cs[CS_FOOT + j]
+    cs[CS_PHASE] = STANCE
+    cs[CS_TS] = 0.0
+    return 0

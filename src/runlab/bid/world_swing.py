@@ -1,0 +1,249 @@
+"""Compiled swing feet of the world loop: :class:`runlab.bid.world_feet.SwingFeet` on flat
+arrays, operation for operation (so the same numbers).
+
+A foot's state is a row of ``ft`` (layout :data:`FT`); the path samples ahead of a foot
+(``ahead``: (2, 2, AHEAD_MAX), times and clearance heights) and the ground it passed
+(``past``: (2, 2, capacity), a ring of the last ``_BEHIND`` seconds) are arrays beside it.
+The known ground is a table of :mod:`runlab.bid.ground` (``know`` False: none, the plain
+profile). ``lim`` is ``(max_length, max_swing_speed)`` [m, m/s] (``inf``: no limits).
+"""
+
+from __future__ import annotations
+
+import math
+
+from runlab._jit import jit, jit_inline
+from runlab.bid.ground import ground_height
+from runlab.bid.swing import min_jerk, swing_bump, swing_phase
+from runlab.bid.world_feet import _BEHIND, _RESAMPLE, _SAMPLE_DT, CLEARANCE_MARGIN, CLEARANCE_SPEED
+from runlab.layout import layout
+
+#: Per foot: position; quintic state (pos, vel, acc rows of x, y, floor line); its time; the
+#: target and arrival; the lift-off time (the phase); flags; the attached offset; the
+#: (target, arrival) the path ahead was sampled for; the counts of samples.
+FT = layout("SwingFoot", pos=3, q=9, t_state=1, target=3, t_arrive=1, t_lift=1, swinging=1,
+            attached=1, offset=3, sampled=1, s_target=3, s_arrive=1, n_ahead=1, past_head=1,
+            past_n=1)  # fmt: skip
+#: Most samples of the path ahead (as :meth:`SwingFeet._ahead`).
+AHEAD_MAX = 1000
+
+
+def past_capacity(dt: float) -> int:
+    """Ring size of the passed ground: one sample per tick over ``_BEHIND`` seconds."""
+    return int(_BEHIND / dt) + 4
+
+
+@jit_inline
+def foot_rest(ft, i, x, y, z, t):
+    """Foot ``i`` rests at ``(x, y, z)`` [m] from ``t`` [s] (:meth:`SwingFeet.rest`)."""
+    f = ft[i]
+    f[FT.pos] = x
+    f[FT.pos + 1] = y
+    f[FT.pos + 2] = z
+    for j in range(9):
+        f[FT.q + j] = 0.0
+    f[FT.q] = x
+    f[FT.q + 1] = y
+    f[FT.q + 2] = z
+    f[FT.t_state] = t
+    f[FT.t_lift] = t
+    f[FT.target] = x
+    f[FT.target + 1] = y
+    f[FT.target + 2] = z
+    f[FT.t_arrive] = t
+    f[FT.attached] = 0.0
+    f[FT.past_head] = 0.0
+    f[FT.past_n] = 0.0
+    f[FT.n_ahead] = 0.0
+    f[FT.sampled] = 0.0
+
+
+@jit_inline
+def foot_lift(ft, i, t):
+    """Foot ``i`` lifts off at ``t`` [s] from where it stands."""
+    foot_rest(ft, i, ft[i, FT.pos], ft[i, FT.pos + 1], ft[i, FT.pos + 2], t)
+    ft[i, FT.swinging] = 1.0
+
+
+@jit_inline
+def foot_plant(ft, i, x, y, z):
+    """Foot ``i`` touches down at ``(x, y, z)`` [m]."""
+    ft[i, FT.pos] = x
+    ft[i, FT.pos + 1] = y
+    ft[i, FT.pos + 2] = z
+    ft[i, FT.swinging] = 0.0
+    ft[i, FT.attached] = 0.0
+
+
+@jit_inline
+def foot_attach(ft, i, ox, oy, oz):
+    """Swing foot ``i`` falls on with the CoM at the offset ``(ox, oy, oz)`` [m]."""
+    ft[i, FT.attached] = 1.0
+    ft[i, FT.offset] = ox
+    ft[i, FT.offset + 1] = oy
+    ft[i, FT.offset + 2] = oz
+
+
+@jit_inline
+def _quintic(f, t, min_time, j):
+    """Position, velocity, acceleration of axis ``j`` of foot row ``f`` at ``t`` [s]."""
+    T = max(f[FT.t_arrive] - f[FT.t_state], min_time)
+    return min_jerk(f[FT.q + j], f[FT.q + 3 + j], f[FT.q + 6 + j], f[FT.target + j], T,
+                    t - f[FT.t_state])  # fmt: skip
+
+
+@jit_inline
+def _margin(f, tj, clearance):
+    """Clearance sample height over the ground at ``tj`` [s] (:meth:`SwingFeet._margin`)."""
+    tau = min(max((tj - f[FT.t_lift]) / max(f[FT.t_arrive] - f[FT.t_lift], 1e-9), 0.0), 1.0)
+    bump = 16.0 * clearance * (tau * tau) * ((1.0 - tau) * (1.0 - tau))
+    return min(CLEARANCE_MARGIN, bump)
+
+
+@jit
+def _sample_ahead(ft, ahead, i, edges, heights, clearance, min_time):
+    """Sample the path ahead of foot ``i`` (:meth:`SwingFeet._ahead`)."""
+    f = ft[i]
+    t0 = f[FT.t_state]
+    t1 = f[FT.t_arrive]
+    if not t1 > t0:
+        f[FT.n_ahead] = 0.0
+        return
+    n = min(math.ceil((t1 - t0) / _SAMPLE_DT), AHEAD_MAX)
+    for j in range(n):
+        tj = t0 + (t1 - t0) * ((j + 1) / n)
+        x = _quintic(f, tj, min_time, 0)[0]
+        ahead[i, 0, j] = tj
+        ahead[i, 1, j] = ground_height(edges, heights, x) + _margin(f, tj, clearance)
+    f[FT.n_ahead] = n
+
+
+@jit
+def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, clearance,
+                    min_time):  # fmt: skip
+    """Aim foot ``i`` at ``(tx, ty, tz)`` [m] at ``t_arrive`` [s] (:meth:`SwingFeet.set_target`)."""
+    f = ft[i]
+    tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], f[FT.t_state])
+    swinging = f[FT.swinging] != 0.0
+    if swinging and 0.0 < tau < 0.99 and t_arrive != f[FT.t_arrive]:
+        f[FT.t_lift] = (f[FT.t_state] - tau * t_arrive) / (1.0 - tau)
+    f[FT.target] = tx
+    f[FT.target + 1] = ty
+    f[FT.target + 2] = tz
+    f[FT.t_arrive] = t_arrive
+    if not know or not swinging:
+        return
+    moved = 0.0
+    for j in range(3):
+        moved = max(moved, abs(f[FT.target + j] - f[FT.s_target + j]))
+    if (f[FT.sampled] == 0.0 or abs(t_arrive - f[FT.s_arrive]) > _RESAMPLE[1]
+            or moved > _RESAMPLE[0]):  # fmt: skip
+        _sample_ahead(ft, ahead, i, edges, heights, clearance, min_time)
+        f[FT.sampled] = 1.0
+        for j in range(3):
+            f[FT.s_target + j] = f[FT.target + j]
+        f[FT.s_arrive] = t_arrive
+
+
+@jit_inline
+def _envelope(f, ahead, past, i, t):
+    """``max_j (h_j - v |t - t_j|)`` over the samples ahead and behind (-inf: none)."""
+    env = -math.inf
+    for j in range(int(f[FT.n_ahead])):
+        env = max(env, ahead[i, 1, j] - CLEARANCE_SPEED * abs(t - ahead[i, 0, j]))
+    cap = past.shape[2]
+    head = int(f[FT.past_head])
+    for j in range(int(f[FT.past_n])):
+        m = (head + j) % cap
+        env = max(env, past[i, 1, m] - CLEARANCE_SPEED * abs(t - past[i, 0, m]))
+    return env
+
+
+@jit
+def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
+    """Where foot ``i`` is at ``t`` [s] with the CoM at ``(cx, cy, cz)``: ``(x, y, z,
+    speed_held, reach_held)`` (:meth:`SwingFeet.at`)."""
+    f = ft[i]
+    if f[FT.swinging] == 0.0:
+        return f[FT.pos], f[FT.pos + 1], f[FT.pos + 2], False, False
+    if f[FT.attached] != 0.0:
+        return cx + f[FT.offset], cy + f[FT.offset + 1], cz + f[FT.offset + 2], False, False
+    rx = _quintic(f, t, min_time, 0)[0]
+    ry = _quintic(f, t, min_time, 1)[0]
+    rz = _quintic(f, t, min_time, 2)[0]
+    tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], t)
+    rz = rz + swing_bump(tau, clearance)
+    if know:
+        rz = max(rz, _envelope(f, ahead, past, i, t))
+    max_length, top_speed = lim
+    if max_length == math.inf:
+        return rx, ry, rz, False, False
+    reach = False
+    lx = rx - cx
+    ly = ry - cy
+    lz = rz - cz
+    n = math.sqrt(lx * lx + ly * ly + lz * lz)
+    if n > max_length:  # the leg holds the foot on its sphere
+        r = max_length / n
+        rx = cx + lx * r
+        ry = cy + ly * r
+        rz = cz + lz * r
+        reach = True
+    sx = rx - f[FT.pos]
+    sy = ry - f[FT.pos + 1]
+    sz = rz - f[FT.pos + 2]
+    top = top_speed * (t - f[FT.t_state])
+    if math.sqrt(sx * sx + sy * sy + sz * sz) <= top:
+        return rx, ry, rz, False, reach
+    # at the top speed the foot keeps to its height first, sideways with what is left
+    dz = min(max(sz, -top), top)
+    left = math.sqrt(max(top * top - dz * dz, 0.0))
+    dxy = math.sqrt(sx * sx + sy * sy)
+    k = min(1.0, left / dxy) if dxy > 0.0 else 0.0
+    return f[FT.pos] + sx * k, f[FT.pos + 1] + sy * k, f[FT.pos + 2] + dz, True, reach
+
+
+@jit
+def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, clearance, lim,
+                 min_time, counts, n_capped, n_reach):  # fmt: skip
+    """Move every swinging foot to the tick ``t`` [s] (:meth:`SwingFeet.advance`); the held
+    ticks are counted in ``counts[n_capped]``, ``counts[n_reach]``."""
+    for i in range(2):
+        f = ft[i]
+        if f[FT.swinging] == 0.0 or t <= f[FT.t_state]:
+            continue
+        x, y, z, held, reach = foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim,
+                                       min_time)  # fmt: skip
+        counts[n_capped] += int(held)
+        counts[n_reach] += int(reach)
+        s = t - f[FT.t_state]
+        if held or reach or f[FT.attached] != 0.0:  # re-plan from where it is, at its speed
+            tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], t)
+            q0 = (x, y, z - swing_bump(tau, clearance))
+            v0 = ((x - f[FT.pos]) / s, (y - f[FT.pos + 1]) / s, (z - f[FT.pos + 2]) / s)
+            for j in range(3):
+                f[FT.q + j] = q0[j]
+                f[FT.q + 3 + j] = v0[j]
+                f[FT.q + 6 + j] = 0.0
+        else:
+            for j in range(3):
+                p, v, a = _quintic(f, t, min_time, j)
+                f[FT.q + j] = p
+                f[FT.q + 3 + j] = v
+                f[FT.q + 6 + j] = a
+        if know:  # the ground passed under the foot, kept _BEHIND seconds
+            cap = past.shape[2]
+            head = int(f[FT.past_head])
+            n = int(f[FT.past_n])
+            while n > 0 and not past[i, 0, head] > t - _BEHIND:
+                head = (head + 1) % cap
+                n -= 1
+            m = (head + n) % cap
+            past[i, 0, m] = t
+            past[i, 1, m] = ground_height(edges, heights, x) + _margin(f, t, clearance)
+            f[FT.past_head] = head
+            f[FT.past_n] = n + 1
+        f[FT.pos] = x
+        f[FT.pos + 1] = y
+        f[FT.pos + 2] = z
+        f[FT.t_state] = t
