@@ -5,11 +5,14 @@ observer and the limits of a real leg.
 can be switched on alone. On the paper's flat floor with the paper's feet
 (:attr:`WorldOptions.paper_feet`: the observer, its noise, a push, the stance feedback) it
 is :func:`runlab.bid.simulate`'s compiled loop with those options as its inputs
-(:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, terrain, stones and leg limits
-still run in a Python loop around the compiled planner
+(:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, contact, known and unforeseen
+terrain (:class:`~runlab.bid.terrain.Flat`, :class:`~runlab.bid.terrain.Steps`) and leg limits
+run in the compiled loop of :mod:`runlab.bid.world_loop`. Stepping stones (and any other
+ground) still run in a Python loop around the compiled planner
 (:func:`runlab.bid.planner.preview_general`), the controller's force law and the plant's
-RK4. With every extension off it reproduces :func:`runlab.bid.simulate`
-(``tests/bid/test_world.py``).
+RK4: the reference the compiled loop reproduces number for number
+(``tests/bid/test_world_compiled.py``). With every extension off it reproduces
+:func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
 
 - **Feet.** On the paper's flat floor without leg limits the feet are the paper's (a foot is
   put at its stance plan's mean CMP at touchdown). Everywhere else a foot gets to its
@@ -434,11 +437,8 @@ def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, 
     compiled loop (:func:`runlab.bid.simulate.run_loop`), the observer, the known force, the
     stance feedback and the stop after ``max_stances`` its inputs."""
     n = round(duration / dt)
-    noise = np.zeros((0, 3))
-    if o.observer_noise > 0.0:  # the observer's stream: one (3,) draw per tick
-        noise = o.observer_noise * np.random.default_rng(o.noise_seed).standard_normal((n + 1, 3))
-    world = WorldInputs(np.zeros(OB_SIZE), o.observer_tau, noise, NO_LIMITS, max_stances or 0,
-                        True)  # fmt: skip
+    world = WorldInputs(np.zeros(OB_SIZE), o.observer_tau, _observer_noise(o, n), NO_LIMITS,
+                        max_stances or 0, True)  # fmt: skip
     ctrl = BIDController(p, joystick, first_leg=first_leg, dt=dt,
                          stance_gains=tuple(o.stance_gains))  # fmt: skip
     out = run_loop(p, ctrl, s, duration, dt, joystick, external_force, bounds, world)
