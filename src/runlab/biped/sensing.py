@@ -20,18 +20,18 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.biped.coordinates import NQ
+from runlab.layout import layout
 
-# The stream's state ``st``.
-ST_NEXT = 0  # the next unused row of the noise
-ST_TICKS = 1  # samples taken at ticks
-ST_LAST = 2  # the index of the latest tick's sample
+#: The stream's state ``st``: the next unused row of the noise, the samples taken at ticks,
+#: and the index of the latest tick's sample.
+STREAM = layout("NoiseStream", next=1, ticks=1, last=1)
 
 
 @jit
 def measure(q, v, sd, noise, st):
     """One noisy sample ``(q, v)`` from the stream's next row (advances ``st``)."""
-    i = int(st[ST_NEXT])
-    st[ST_NEXT] = i + 1
+    i = int(st[STREAM.next])
+    st[STREAM.next] = i + 1
     n = q.shape[0]
     qs = np.empty(n)
     vs = np.empty(n)
@@ -45,19 +45,19 @@ def measure(q, v, sd, noise, st):
 def sample_tick(q, v, sd, noise, st, samples):
     """The sample of a control tick, kept in ``samples`` (one row per tick)."""
     qs, vs = measure(q, v, sd, noise, st)
-    k = int(st[ST_TICKS])
+    k = int(st[STREAM.ticks])
     n = q.shape[0]
     for j in range(n):
         samples[k, j] = qs[j]
         samples[k, n + j] = vs[j]
-    st[ST_LAST] = k
-    st[ST_TICKS] = k + 1
+    st[STREAM.last] = k
+    st[STREAM.ticks] = k + 1
 
 
 @jit
 def seen(delay, st, samples):
     """The sample the controller acts on: the one ``delay`` ticks before the latest."""
-    i = max(int(st[ST_LAST]) - delay, 0)
+    i = max(int(st[STREAM.last]) - delay, 0)
     n = samples.shape[1] // 2
     return samples[i, :n].copy(), samples[i, n:].copy()
 
@@ -79,7 +79,7 @@ class Sensing:
         self.sd = np.array([0.0, 0.0, opt.imu_noise] + [opt.encoder_noise] * 4
                            + [0.0, 0.0, opt.imu_rate_noise] + [opt.encoder_rate_noise] * 4)
         self._rng = np.random.default_rng(opt.sensor_seed)
-        self.st = np.zeros(3)
+        self.st = np.zeros(STREAM.size)
         rows = 0 if self.exact else ticks + 16
         self.noise = self._rng.standard_normal((rows, 2 * NQ))
         self.samples = np.zeros((0 if self.exact else ticks, 2 * NQ))
@@ -88,7 +88,7 @@ class Sensing:
         """Make sure the stream has ``rows`` unused rows (drawing on, in order)."""
         if self.exact:
             return
-        short = rows - (self.noise.shape[0] - int(self.st[ST_NEXT]))
+        short = rows - (self.noise.shape[0] - int(self.st[STREAM.next]))
         if short > 0:
             more = self._rng.standard_normal((max(short, self.noise.shape[0]), 2 * NQ))
             self.noise = np.concatenate([self.noise, more])
@@ -109,6 +109,6 @@ class Sensing:
     def seen(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """What the controller acts on at the current tick (the true state with exact
         sensing)."""
-        if self.exact or self.st[ST_TICKS] == 0:
+        if self.exact or self.st[STREAM.ticks] == 0:
             return q, v
         return seen(self.delay, self.st, self.samples)
