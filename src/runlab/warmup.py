@@ -4,8 +4,9 @@ numba compiles a kernel on its first call and caches it next to the sources; the
 biped run of a fresh install spends most of its time there (about 40 s on a 2-core
 machine). :func:`warm` runs one tiny case of each compiled path: the SLIP map and
 dead-beat, the TSLIP-VPPC map and dead-beat, the biped's compiled loop under both
-controllers, and a BID run. ``make`` calls it (``runlab warmup``) right after installing,
-so ``make run`` and ``make test`` share the cache.
+controllers and the controller's own compiled law, and a BID run. ``make`` calls it
+(``runlab warmup``) right after installing, so ``make run`` and ``make test`` share the
+cache.
 """
 
 from __future__ import annotations
@@ -39,6 +40,11 @@ def _biped() -> None:
     targets = [ApexState(0.8, 1.0)] * 2
     biped.run(robot, targets)
     biped.run(robot, targets, controller=tslip_vppc_controller(robot, targets))
+    # The controller's own control() (a user's or MuJoCo's loop calls it from Python).
+    ctrl = biped.default_controller(robot, targets)
+    q, v = biped.initial_state(robot, targets[0])
+    ctrl.start(0.0, q, v)
+    ctrl.control(0.0, q, v, -1)
 
 
 def _bid() -> None:
