@@ -6,13 +6,15 @@ can be switched on alone. On the paper's flat floor with the paper's feet
 (:attr:`WorldOptions.paper_feet`: the observer, its noise, a push, the stance feedback) it
 is :func:`runlab.bid.simulate`'s compiled loop with those options as its inputs
 (:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, contact, known and unforeseen
-terrain (:class:`~runlab.bid.terrain.Flat`, :class:`~runlab.bid.terrain.Steps`) and leg limits
-run in the compiled loop of :mod:`runlab.bid.world_loop`. Stepping stones (and any other
-ground) still run in a Python loop around the compiled planner
+terrain (:class:`~runlab.bid.terrain.Flat`, :class:`~runlab.bid.terrain.Steps`), stepping
+stones (:class:`~runlab.bid.terrain.SteppingStones`) and leg limits run in the compiled loop
+of :mod:`runlab.bid.world_loop`. Only a ground of another type (one with no compiled table,
+:func:`runlab.bid.ground.ground_table`) runs in a Python loop around the compiled planner
 (:func:`runlab.bid.planner.preview_general`), the controller's force law and the plant's
 RK4: the reference the compiled loop reproduces number for number
-(``tests/bid/test_world_compiled.py``). With every extension off it reproduces
-:func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
+(``tests/bid/test_world_compiled.py``). The run says which loop ran and why
+(:attr:`WorldRun.engine`, :attr:`WorldRun.engine_reason`). With every extension off it
+reproduces :func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
 
 - **Feet.** On the paper's flat floor without leg limits the feet are the paper's (a foot is
   put at its stance plan's mean CMP at touchdown). Everywhere else a foot gets to its
@@ -99,6 +101,7 @@ from runlab.bid.world_contact import (
     COM_BELOW_GROUND,
     CONTACT_TOL,
     MESSAGES,
+    MISSED_STONE,
     NON_FINITE,
     REASONS,
     STUBBED,
@@ -233,6 +236,12 @@ class WorldRun(BIDRun):
         ``swing_capped`` and ``swing_reach_held`` swing-foot ticks (held to the top speed;
         within the longest leg of the CoM), ``foothold_held`` flight ticks (the coming
         foot target held on its known floor, away from an edge).
+    engine : str
+        Which loop ran: ``"compiled"`` (:func:`runlab.bid.simulate.run_loop` or
+        :func:`runlab.bid.world_loop.world_loop`) or ``"python"`` (a ground with no compiled
+        table, :func:`runlab.bid.ground.ground_table`).
+    engine_reason : str
+        Why that loop.
     """
 
     options: WorldOptions = field(default_factory=WorldOptions)
@@ -240,6 +249,13 @@ class WorldRun(BIDRun):
     force_estimate: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     touchdowns: dict = field(default_factory=dict)
     events: dict = field(default_factory=dict)
+    engine: str = "compiled"
+    engine_reason: str = ""
+
+    def summary(self) -> dict:
+        """:meth:`BIDRun.summary` plus the loop that ran and why (``engine``,
+        ``engine_reason``)."""
+        return {**super().summary(), "engine": self.engine, "engine_reason": self.engine_reason}
 
 
 def _limits(limits: LegLimits | None) -> tuple[float, float]:
@@ -326,12 +342,33 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
         raise InvalidParameter("pos0[2]", s[2], f"> the ground there, "
                                f"{ground.height_at(s[0], s[1]):g} [m]")  # fmt: skip
     if o.paper_feet:
-        return _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg,
-                               bounds, max_stances)  # fmt: skip
-    table = ground_table(ground) if o.stones is None else None
+        run = _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg,
+                              bounds, max_stances)  # fmt: skip
+        run.engine_reason = ("the paper's feet on its flat floor: the compiled loop of "
+                             "runlab.bid.simulate (run_loop) with the world's inputs")  # fmt: skip
+        return run
+    table = ground_table(ground)
+    name = type(ground).__name__
     if table is not None:
-        return _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick,
-                                 external_force, first_leg, bounds, max_stances)  # fmt: skip
+        run = _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick,
+                                external_force, first_leg, bounds, max_stances)  # fmt: skip
+        run.engine_reason = (f"swinging feet on a {name} ground: the compiled world loop "
+                             "(runlab.bid.world_loop)")  # fmt: skip
+        return run
+    run = _python_world(p, o, s, z0, ground, duration, dt, joystick, external_force,
+                        first_leg, bounds, max_stances)  # fmt: skip
+    run.engine = "python"
+    run.engine_reason = (f"a {name} ground has no compiled table (runlab.bid.ground."
+                         "ground_table takes Flat, Steps, SteppingStones): the Python world "
+                         "loop")  # fmt: skip
+    return run
+
+
+def _python_world(p, o, s, z0, ground, duration, dt, joystick, external_force, first_leg,
+                  bounds, max_stances) -> WorldRun:  # fmt: skip
+    """The world on a ground with no compiled table: the Python loop around the compiled
+    planner, force law and RK4 (:class:`~runlab.bid.world_controller.WorldController`,
+    :class:`~runlab.bid.world_feet.SwingFeet`, :mod:`runlab.bid.world_contact`)."""
     n = round(duration / dt)
     t_grid = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t_grid)
@@ -513,7 +550,8 @@ def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, extern
     t0 = time.perf_counter()
     kk, ns, ntd, na, status, t_fail, value = world_loop(
         s, dt, n, nom, cmd, phi, fext, cs, wc, cp, p.projection, table.edges, table.heights,
-        table.projectable, o.known, o.swing_clearance, swing_lim, _limits(lim), ft, ahead, past,
+        table.projectable, table.stones, o.known, o.swing_clearance, swing_lim, _limits(lim),
+        ft, ahead, past,
         np.zeros(OB_SIZE), o.observer_tau, _observer_noise(o, n), bounds.as_array(),
         max_stances or 0, rec, st, tds, ap, counts, fail_state, detail)  # fmt: skip
     wall = time.perf_counter() - t0
@@ -528,23 +566,31 @@ def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, extern
                   "kind": [KIND_NAMES[int(c)] for c in tds[:ntd, TD.kind]]}  # fmt: skip
     events = {name: int(counts[i]) for i, name in enumerate(EV._fields)}
     events["foothold_held"] = int(wc[WC.held])
-    return WorldRun(**series, failure=_loop_failure(status, t_fail, fail_state, value, detail,
-                                                    bounds),
+    failure = _loop_failure(status, t_fail, fail_state, value, detail, bounds, o.stones,
+                            int(wc[WC.k]))  # fmt: skip
+    return WorldRun(**series, failure=failure,
                     options=o, terrain=ground, force_estimate=rec[:kk, R_FHAT : R_FHAT + 3],
                     touchdowns=touchdowns, events=events)  # fmt: skip
 
 
-def _loop_failure(status, t, state, value, detail, bounds) -> Failure | None:
-    """The failure of a compiled world run, with the message the Python loop gives."""
+def _loop_failure(status, t, state, value, detail, bounds, stones, k) -> Failure | None:
+    """The failure of a compiled world run, with the message the Python loop gives (``k``:
+    the stance a missed stone was planned onto)."""
     if not status:
         return None
     if status in PLAUSIBILITY_REASONS:
         b = float(bounds.as_array()[status - min(PLAUSIBILITY_REASONS)])
         return fail(status, t, state, "", Plausibility.message(status, value, b))
+    x, y, z = detail[DETAIL.pos : DETAIL.pos + 3]
+    if status == MISSED_STONE:
+        if detail[DETAIL.which] == 3.0:
+            return fail(status, t, state, f" (over the pit at ({x:.4g}, {y:.4g}) m)")
+        st = stones.planned(k)
+        return fail(status, t, state, f" (at ({x:.4g}, {y:.4g}) m, stone {k} at "
+                    f"({st.x:.4g}, {st.y:.4g}) m)")  # fmt: skip
     if status != STUBBED:
         return fail(status, t, state)
     i = int(detail[DETAIL.foot])
-    x, y, z = detail[DETAIL.pos : DETAIL.pos + 3]
     cm = 100 * float(detail[DETAIL.depth])
     if detail[DETAIL.which] == 1.0:
         text = f" (foot {i} at ({x:.4g}, {y:.4g}, {z:.4g}) m, {cm:.3g} cm under the ground)"

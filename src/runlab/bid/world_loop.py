@@ -43,7 +43,7 @@ from runlab.bid.controller import (
     commanded_leg_force,
     controller_advance,
 )
-from runlab.bid.ground import ground_height
+from runlab.bid.ground import ground_height, stone_under
 from runlab.bid.observer import OB_F_HAT, observer_update
 from runlab.bid.planner import PV_TARGET2
 from runlab.bid.plant import flight_advance, limited_leg_force, stance_rk4, touchdown_within
@@ -72,11 +72,13 @@ from runlab.bid.simulate import (
 from runlab.bid.world_contact import (
     COM_BELOW_GROUND,
     CONTACT_TOL,
+    MISSED_STONE,
     NON_FINITE,
     RISER_DEPTH,
     STUBBED,
 )
 from runlab.bid.world_plan import WC, world_control, world_guard, world_touchdown
+from runlab.bid.world_stones import on_planned_stone, planned_stone
 from runlab.bid.world_swing import (
     FT,
     feet_advance,
@@ -89,8 +91,8 @@ from runlab.bid.world_swing import (
 from runlab.layout import codes, layout
 
 #: Touchdown kinds (``WorldRun.touchdowns["kind"]``).
-KIND = codes("TouchdownKind", "expected", "early", "late")
-KIND_NAMES = ("expected", "early", "late")
+KIND = codes("TouchdownKind", "expected", "early", "late", "pit")
+KIND_NAMES = ("expected", "early", "late", "over the pit")
 #: Per touchdown: time, leg, foot (3), kind.
 TD = layout("Touchdown", t=1, leg=1, foot=3, kind=1)
 #: Counts of the world's events, in ``WorldRun.events``' order.
@@ -100,8 +102,8 @@ EV = codes("WorldEvents", "early", "late", "force_capped", "leg_overstretched", 
 ST_FLOOR = ST_MAXLEG + 1
 ST_KIND = ST_MAXLEG + 2
 WST_SIZE = ST_MAXLEG + 3
-#: Detail of a stub: which (1 a swing foot at a tick, 2 the landing foot), the foot, where,
-#: how deep.
+#: Detail of a failure: which (1 a swing foot stubbed at a tick, 2 the landing foot stubbed,
+#: 3 a landing foot over the pit, 4 one off its stone), the foot, where, how deep.
 DETAIL = layout("StubDetail", which=1, foot=1, pos=3, depth=1)
 
 
@@ -116,18 +118,20 @@ def _ballistic(s, tau, fe, m, g):
 
 
 @jit
-def _gap(ft, ahead, past, leg, t, tau, s, fe, m, g, know, clearance, lim, dt, edges, heights):
+def _gap(ft, ahead, past, leg, t, tau, s, fe, m, g, know, clearance, lim, dt, edges, heights,
+         stones):  # fmt: skip
     cx, cy, cz = _ballistic(s, tau, fe, m, g)
-    x, _, z, _, _ = foot_at(ft, ahead, past, leg, t + tau, cx, cy, cz, know, clearance, lim, dt)
-    return z - ground_height(edges, heights, x)
+    x, y, z, _, _ = foot_at(ft, ahead, past, leg, t + tau, cx, cy, cz, know, clearance, lim, dt)
+    return z - ground_height(edges, heights, stones, x, y)
 
 
 @jit
 def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges,
-                   heights):  # fmt: skip
+                   heights, stones):  # fmt: skip
     """Earliest ``tau`` in ``(0, h]`` at which the landing foot meets the ground, and how
     deep under it it is just after (``world_contact.first_contact``): ``(-1, 0)``: none."""
-    gp = _gap(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges, heights)
+    gp = _gap(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges, heights,
+              stones)  # fmt: skip
     if gp >= -CONTACT_TOL:
         return -1.0, 0.0
     lo = 0.0
@@ -135,7 +139,7 @@ def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim
     for _ in range(48):
         mid = 0.5 * (lo + hi)
         gm = _gap(ft, ahead, past, leg, t, mid, s, fe, m, g, know, clearance, lim, dt, edges,
-                  heights)  # fmt: skip
+                  heights, stones)  # fmt: skip
         if gm >= -CONTACT_TOL:
             lo = mid
         else:
@@ -146,8 +150,9 @@ def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim
 
 @jit
 def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges, heights,
-               projectable, know, clearance, lim, limits, ft, ahead, past, ob, tau_ob, noise,
-               bounds, max_stances, rec, st, tds, ap, counts, fail_state, detail):  # fmt: skip
+               projectable, stones, know, clearance, lim, limits, ft, ahead, past, ob,
+               tau_ob, noise, bounds, max_stances, rec, st, tds, ap, counts, fail_state,
+               detail):  # fmt: skip
     """Run the world over ``nsteps`` ticks, recording into ``rec`` (``R_*``), ``st``
     (``ST_*`` and ``ST_FLOOR``, ``ST_KIND``), ``tds`` (:data:`TD`), ``ap`` and ``counts``
     (:data:`EV`). Returns ``(recorded ticks, stances, touchdowns, apexes, status, t_fail,
@@ -163,8 +168,8 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
     kk = 0
     for k in range(nsteps + 1):
         t = k * dt
-        feet_advance(ft, ahead, past, t, s[0], s[1], s[2], know, edges, heights, clearance, lim,
-                     dt, counts, EV.swing_capped, EV.swing_reach_held)  # fmt: skip
+        feet_advance(ft, ahead, past, t, s[0], s[1], s[2], know, edges, heights, stones,
+                     clearance, lim, dt, counts, EV.swing_capped, EV.swing_reach_held)  # fmt: skip
         for i in range(2):
             for j in range(3):
                 cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
@@ -184,7 +189,7 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
         cs[CS_TICK + 4] = cmd[k, 1]
         cs[CS_TICK + 5] = phi[k]
         cs[CS_TICK + 6] = cmd[k, 2]
-        status = world_control(cs, wc, cp, t, s, know, edges, heights, projectable)
+        status = world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones)
         if status != 0:
             fail_state[:] = s
             return kk, ns, ntd, na, status, t, math.nan
@@ -194,7 +199,7 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
             for i in range(2):
                 foot_set_target(ft, ahead, i, cs[CS_TARGET + 2 * i], cs[CS_TARGET + 2 * i + 1],
                                 wc[WC.target_z + i], cs[CS_T_ARRIVE + i], know, edges, heights,
-                                clearance, dt)  # fmt: skip
+                                stones, clearance, dt)  # fmt: skip
         plan = cs[CS_PLAN : CS_PLAN + 17]
         pz, px, py = plan[0:5], plan[5:11], plan[11:17]
         fh = cs[CS_FHAT : CS_FHAT + 3]
@@ -235,7 +240,8 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
         for i in range(2):
             if ft[i, FT.swinging] == 0.0 or ft[i, FT.attached] != 0.0:
                 continue
-            depth = ground_height(edges, heights, ft[i, FT.pos]) - ft[i, FT.pos + 2]
+            depth = (ground_height(edges, heights, stones, ft[i, FT.pos], ft[i, FT.pos + 1])
+                     - ft[i, FT.pos + 2])  # fmt: skip
             if depth > CONTACT_TOL:
                 fail_state[:] = s
                 detail[DETAIL.which] = 1.0
@@ -244,8 +250,11 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
                     detail[DETAIL.pos + j] = ft[i, FT.pos + j]
                 detail[DETAIL.depth] = depth
                 return kk, ns, ntd, na, STUBBED, t, math.nan
-        status, bad = plausibility_status(s[0], s[1], s[2], cs, CS_FEET, fax, fay, faz,
-                                          nom[k, 0], nom[k, 1], bounds)  # fmt: skip
+        rx, ry = nom[k, 0], nom[k, 1]
+        if stones.shape[0] > 0:  # the plan is the course: the stone of the coming stance
+            rx, ry, _, _ = planned_stone(stones, int(wc[WC.k]))
+        status, bad = plausibility_status(s[0], s[1], s[2], cs, CS_FEET, fax, fay, faz, rx, ry,
+                                          bounds)  # fmt: skip
         if status != 0:
             fail_state[:] = s
             return kk, ns, ntd, na, status, t, bad
@@ -262,15 +271,15 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
                 az = fe[2] / m - g
                 kind = KIND.expected
                 if ft[leg, FT.attached] != 0.0:  # falling on with the body
-                    ox, oz = ft[leg, FT.offset], ft[leg, FT.offset + 2]
-                    gz = ground_height(edges, heights, s[0] + ox)
+                    ox, oy, oz = ft[leg, FT.offset], ft[leg, FT.offset + 1], ft[leg, FT.offset + 2]
+                    gz = ground_height(edges, heights, stones, s[0] + ox, s[1] + oy)
                     tau = touchdown_within(s[2], s[5], az, gz - oz, rem)
                     kind = KIND.late
                 else:
                     tau = touchdown_within(s[2], s[5], az, world_guard(cs, wc, cp, s), rem)
                     tc, depth = _first_contact(ft, ahead, past, leg, tt, rem if tau < 0.0 else tau,
                                                s, fe, m, g, know, clearance, lim, dt, edges,
-                                               heights)  # fmt: skip
+                                               heights, stones)  # fmt: skip
                     if not (tc < 0.0 or (tau >= 0.0 and tc >= tau - 1e-9)):
                         if depth <= RISER_DEPTH:  # down onto higher ground: stance there
                             tau = tc
@@ -297,8 +306,10 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
                 # the landing foot: a touchdown where it is, or on down with the body
                 x, y, z, _, _ = foot_at(ft, ahead, past, leg, tt, s[0], s[1], s[2], know,
                                         clearance, lim, dt)  # fmt: skip
-                gz = ground_height(edges, heights, x)
-                if z - gz > CONTACT_TOL:
+                gz = ground_height(edges, heights, stones, x, y)
+                course = stones.shape[0] > 0
+                over_pit = course and gz <= heights[0]
+                if z - gz > CONTACT_TOL and not over_pit:
                     foot_attach(ft, leg, x - s[0], y - s[1], z - s[2])
                 else:
                     row = tds[ntd]
@@ -309,20 +320,36 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
                     row[TD.foot + 2] = gz
                     row[TD.kind] = kind
                     ntd += 1
+                    missed = 0.0
+                    if course and z - gz > CONTACT_TOL:  # still above the pit: a fall
+                        row[TD.kind] = KIND.pit
+                        missed = 3.0
+                    elif course and not on_planned_stone(stones, int(wc[WC.k]), x, y,
+                                                         stone_under(stones, x, y)):  # fmt: skip
+                        missed = 4.0
+                    if missed != 0.0:
+                        fail_state[:] = s
+                        detail[DETAIL.which] = missed
+                        detail[DETAIL.foot] = leg
+                        detail[DETAIL.pos] = x
+                        detail[DETAIL.pos + 1] = y
+                        detail[DETAIL.pos + 2] = gz
+                        return kk, ns, ntd, na, MISSED_STONE, tt, math.nan
                     if kind == KIND.early:
                         counts[EV.early] += 1
                     elif kind == KIND.late:
                         counts[EV.late] += 1
                     foot_plant(ft, leg, x, y, gz)
-                    status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, edges, heights)
+                    status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, edges, heights,
+                                             stones)  # fmt: skip
                     if status != 0:
                         fail_state[:] = s
                         return kk, ns, ntd, na, status, tt, math.nan
                     other = 1 - leg
                     foot_set_target(ft, ahead, other, cs[CS_TARGET + 2 * other],
                                     cs[CS_TARGET + 2 * other + 1], wc[WC.target_z + other],
-                                    cs[CS_T_ARRIVE + other], know, edges, heights, clearance,
-                                    dt)  # fmt: skip
+                                    cs[CS_T_ARRIVE + other], know, edges, heights, stones,
+                                    clearance, dt)  # fmt: skip
                     r = st[ns]
                     r[ST_T_TD] = tt
                     r[ST_LEG] = leg
@@ -369,7 +396,7 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
             if not finite:
                 fail_state[:] = s
                 return kk, ns, ntd, na, NON_FINITE, tt, math.nan
-            if s[2] <= ground_height(edges, heights, s[0]):
+            if s[2] <= ground_height(edges, heights, stones, s[0], s[1]):
                 fail_state[:] = s
                 return kk, ns, ntd, na, COM_BELOW_GROUND, tt, math.nan
         if max_stances > 0 and wc[WC.k] >= max_stances:

@@ -55,6 +55,7 @@ from runlab.bid.planner import (
     preview_general,
 )
 from runlab.bid.world_controller import FLOOR_INSET
+from runlab.bid.world_stones import planned_stone, stone_targets
 from runlab.layout import layout
 
 #: The world's controller state: the floors of both foot targets, the floor under the
@@ -86,33 +87,47 @@ def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
 
 
 @jit
-def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y):
-    """Preview on the floors ``z1, z2, z3``; with ``held``, re-targeted so that stance 1's
-    mean CMP is at ``(f1x, f1y)`` [m] (``WorldController.plan_from`` with ``foot1``: the feet
-    are affine in the CoM target at TD2, so one extra plan gives the exact slope)."""
+def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
+    """Preview on the floors ``z1, z2, z3``; then re-targeted (``WorldController.plan_from``:
+    the feet are affine in the CoM targets at TD2 and TD3, so two extra plans give the exact
+    slopes): with ``held`` so that stance 1's mean CMP is at ``(f1x, f1y)`` [m]; on a course
+    (``stones`` not empty) onto the stones of stances ``k`` on
+    (:func:`runlab.bid.world_stones.stone_targets`)."""
     status = _run(cs, cp, s, t, at_td, z1, z2, z3, False, 0.0, 0.0, 0.0, 0.0)
-    if status or not held:
+    onto = stones.shape[0] > 0
+    if status or not (held or onto):
         return status
     pv = cs[CS_PV : CS_PV + PV_SIZE]
     b0, b1, b2, b3 = pv[PV_TARGET2], pv[PV_TARGET2 + 1], pv[PV_TARGET3], pv[PV_TARGET3 + 1]
-    f0x, f0y = pv[PV_FOOT1], pv[PV_FOOT1 + 1]
+    f0 = (pv[PV_FOOT1], pv[PV_FOOT1 + 1], pv[PV_FOOT1 + 2], pv[PV_FOOT1 + 3])
     status = _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + 1.0, b1 + 1.0, b2 + 0.0,
                   b3 + 0.0)  # fmt: skip
     if status:
         return status
-    d2x = pv[PV_FOOT1] - f0x
-    d2y = pv[PV_FOOT1 + 1] - f0y
+    d2 = (pv[PV_FOOT1] - f0[0], pv[PV_FOOT1 + 1] - f0[1], pv[PV_FOOT1 + 2] - f0[2],
+          pv[PV_FOOT1 + 3] - f0[3])  # fmt: skip
     status = _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + 0.0, b1 + 0.0, b2 + 1.0,
                   b3 + 1.0)  # fmt: skip
     if status:
         return status
-    return _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + (f1x - f0x) / d2x,
-                b1 + (f1y - f0y) / d2y, b2, b3)  # fmt: skip
+    if onto:
+        d3 = (pv[PV_FOOT1] - f0[0], pv[PV_FOOT1 + 1] - f0[1], pv[PV_FOOT1 + 2] - f0[2],
+              pv[PV_FOOT1 + 3] - f0[3])  # fmt: skip
+        t2x, t2y, t3x, t3y = stone_targets(stones, k, (b0, b1, b2, b3), f0, d2, d3, held, f1x,
+                                           f1y)  # fmt: skip
+        return _run(cs, cp, s, t, at_td, z1, z2, z3, True, t2x, t2y, t3x, t3y)
+    return _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + (f1x - f0[0]) / d2[0],
+                b1 + (f1y - f0[1]) / d2[1], b2, b3)  # fmt: skip
 
 
 @jit_inline
-def _floors(cs, wc, know, edges, heights):
-    """Floors under stance 1, stance 2 and at TD3, as the controller knows them."""
+def _floors(cs, wc, know, edges, heights, stones):
+    """Floors under stance 1, stance 2 and at TD3, as the controller knows them (on a
+    course: the planned stones' tops)."""
+    if stones.shape[0] > 0:
+        k = int(wc[WC.k])
+        return (planned_stone(stones, k)[2], planned_stone(stones, k + 1)[2],
+                planned_stone(stones, k + 2)[2])  # fmt: skip
     if not know:
         b = wc[WC.belief]
         return b, b, b
@@ -121,11 +136,14 @@ def _floors(cs, wc, know, edges, heights):
     if wc[WC.has_next] != 0.0:  # chosen when the last stance was planned, held for the flight
         z1 = wc[WC.next_floor]
     else:
-        z1 = ground_height(edges, heights, cs[CS_TARGET + 2 * leg])
+        z1 = ground_height(edges, heights, stones, cs[CS_TARGET + 2 * leg],
+                           cs[CS_TARGET + 2 * leg + 1])
     if cs[CS_PHASE] == STANCE:
         z1 = wc[WC.floor]
-    return (z1, ground_height(edges, heights, cs[CS_TARGET + 2 * other]),
-            ground_height(edges, heights, cs[CS_PV + PV_TARGET3]))  # fmt: skip
+    return (z1, ground_height(edges, heights, stones, cs[CS_TARGET + 2 * other],
+                              cs[CS_TARGET + 2 * other + 1]),
+            ground_height(edges, heights, stones, cs[CS_PV + PV_TARGET3],
+                          cs[CS_PV + PV_TARGET3 + 1]))  # fmt: skip
 
 
 @jit_inline
@@ -141,11 +159,12 @@ def _set_targets(cs, t):
 
 
 @jit
-def world_control(cs, wc, cp, t, s, know, edges, heights, projectable):
+def world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones):
     """A control tick at ``t`` [s]: in flight re-plan on the floors of the known map (looked
     up at the previewed feet, iterated to a fixed point, at most four plans) and hold the
-    coming foot target on its floor, ``FLOOR_INSET`` from its edges (``WorldController.
-    preview`` and ``control``); in stance sample the stance feedback. Returns the status."""
+    coming foot target on its floor, ``FLOOR_INSET`` from its edges; on a course re-plan
+    onto the stones, the foot target after next on its stone (``WorldController.preview``
+    and ``control``); in stance sample the stance feedback. Returns the status."""
     leg = int(cs[CS_LEG])
     if cs[CS_PHASE] == STANCE:
         pv = cs[CS_PLAN : CS_PLAN + 17]
@@ -157,26 +176,35 @@ def world_control(cs, wc, cp, t, s, know, edges, heights, projectable):
         return 0
     for i in range(3):
         cs[CS_FB + i] = 0.0
-    z1, z2, z3 = _floors(cs, wc, know, edges, heights)
+    z1, z2, z3 = _floors(cs, wc, know, edges, heights, stones)
+    if stones.shape[0] > 0:
+        status = plan_from(cs, cp, s, t, False, z1, z2, z3, False, 0.0, 0.0, stones,
+                           int(wc[WC.k]))  # fmt: skip
+        if status:
+            return status
+        _set_targets(cs, t)
+        wc[WC.target_z + leg] = z1
+        wc[WC.target_z + 1 - leg] = z2
+        return 0
     status = 0
     for _ in range(4):
-        status = plan_from(cs, cp, s, t, False, z1, z2, z3, False, 0.0, 0.0)
+        status = plan_from(cs, cp, s, t, False, z1, z2, z3, False, 0.0, 0.0, stones, 0)
         if status or not know:
             break
         _set_targets(cs, t)
-        n1, n2, n3 = _floors(cs, wc, know, edges, heights)
+        n1, n2, n3 = _floors(cs, wc, know, edges, heights, stones)
         if n1 == z1 and n2 == z2 and n3 == z3:
             break
         z1, z2, z3 = n1, n2, n3
     if status == 0 and know and projectable:
         fx, fy = cs[CS_PV + PV_FOOT1], cs[CS_PV + PV_FOOT1 + 1]
-        if not (abs(ground_height(edges, heights, fx) - z1) <= 1e-12
+        if not (abs(ground_height(edges, heights, stones, fx, fy) - z1) <= 1e-12
                 and ground_margin(edges, fx) >= FLOOR_INSET):  # fmt: skip
             gx = ground_project(edges, heights, fx, z1, FLOOR_INSET)
             # numpy.allclose(g, f, atol=0): the held point differs from the foot target
             if not (abs(gx - fx) <= 0.0 + 1e-05 * abs(fx)):
                 wc[WC.held] += 1.0
-                status = plan_from(cs, cp, s, t, False, z1, z2, z3, True, gx, fy)
+                status = plan_from(cs, cp, s, t, False, z1, z2, z3, True, gx, fy, stones, 0)
     if status:
         return status
     _set_targets(cs, t)
@@ -195,22 +223,23 @@ def world_guard(cs, wc, cp, s):
 
 
 @jit
-def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, edges, heights):
+def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, edges, heights, stones):
     """Start stance at ``t`` [s] on ``floor`` [m] with the foot where it landed, ``(fx, fy)``
-    [m]: the stance is planned around it (``WorldController.touchdown``). Returns the
-    planner's status."""
+    [m]: the stance is planned around it (on a course, stance 2's foot target on the next
+    stone as well; ``WorldController.touchdown``). Returns the planner's status."""
     if not know:
         wc[WC.belief] = floor
         z2 = z3 = floor
     else:
-        _, z2, z3 = _floors(cs, wc, know, edges, heights)
-    status = plan_from(cs, cp, s, t, True, floor, z2, z3, True, fx, fy)
+        _, z2, z3 = _floors(cs, wc, know, edges, heights, stones)
+    status = plan_from(cs, cp, s, t, True, floor, z2, z3, True, fx, fy, stones, int(wc[WC.k]))
     if status:
         return status
     leg = int(cs[CS_LEG])
     other = 1 - leg
-    if know:
-        wc[WC.next_floor] = ground_height(edges, heights, cs[CS_TARGET + 2 * other])
+    if know and stones.shape[0] == 0:
+        wc[WC.next_floor] = ground_height(edges, heights, stones, cs[CS_TARGET + 2 * other],
+                                          cs[CS_TARGET + 2 * other + 1])  # fmt: skip
         wc[WC.has_next] = 1.0
     pv = cs[CS_PV : CS_PV + PV_SIZE]
     for j in range(5):

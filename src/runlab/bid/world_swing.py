@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 from runlab._jit import jit, jit_inline
-from runlab.bid.ground import ground_height
+from runlab.bid.ground import ground_height, ground_heights
 from runlab.bid.swing import min_jerk, swing_bump, swing_phase
 from runlab.bid.world_feet import _BEHIND, _RESAMPLE, _SAMPLE_DT, CLEARANCE_MARGIN, CLEARANCE_SPEED
 from runlab.layout import layout
@@ -101,7 +101,7 @@ def _margin(f, tj, clearance):
 
 
 @jit
-def _sample_ahead(ft, ahead, i, edges, heights, clearance, min_time):
+def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
     """Sample the path ahead of foot ``i`` (:meth:`SwingFeet._ahead`)."""
     f = ft[i]
     t0 = f[FT.t_state]
@@ -113,14 +113,15 @@ def _sample_ahead(ft, ahead, i, edges, heights, clearance, min_time):
     for j in range(n):
         tj = t0 + (t1 - t0) * ((j + 1) / n)
         x = _quintic(f, tj, min_time, 0)[0]
+        y = _quintic(f, tj, min_time, 1)[0] if stones.shape[0] > 0 else 0.0  # steps: x only
         ahead[i, 0, j] = tj
-        ahead[i, 1, j] = ground_height(edges, heights, x) + _margin(f, tj, clearance)
+        ahead[i, 1, j] = ground_heights(edges, heights, stones, x, y) + _margin(f, tj, clearance)
     f[FT.n_ahead] = n
 
 
 @jit
-def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, clearance,
-                    min_time):  # fmt: skip
+def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, stones,
+                    clearance, min_time):  # fmt: skip
     """Aim foot ``i`` at ``(tx, ty, tz)`` [m] at ``t_arrive`` [s] (:meth:`SwingFeet.set_target`)."""
     f = ft[i]
     tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], f[FT.t_state])
@@ -138,7 +139,7 @@ def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, cl
         moved = max(moved, abs(f[FT.target + j] - f[FT.s_target + j]))
     if (f[FT.sampled] == 0.0 or abs(t_arrive - f[FT.s_arrive]) > _RESAMPLE[1]
             or moved > _RESAMPLE[0]):  # fmt: skip
-        _sample_ahead(ft, ahead, i, edges, heights, clearance, min_time)
+        _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time)
         f[FT.sampled] = 1.0
         for j in range(3):
             f[FT.s_target + j] = f[FT.target + j]
@@ -204,8 +205,8 @@ def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
 
 
 @jit
-def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, clearance, lim,
-                 min_time, counts, n_capped, n_reach):  # fmt: skip
+def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, stones, clearance,
+                 lim, min_time, counts, n_capped, n_reach):  # fmt: skip
     """Move every swinging foot to the tick ``t`` [s] (:meth:`SwingFeet.advance`); the held
     ticks are counted in ``counts[n_capped]``, ``counts[n_reach]``."""
     for i in range(2):
@@ -240,7 +241,7 @@ def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, clearance
                 n -= 1
             m = (head + n) % cap
             past[i, 0, m] = t
-            past[i, 1, m] = ground_height(edges, heights, x) + _margin(f, t, clearance)
+            past[i, 1, m] = ground_height(edges, heights, stones, x, y) + _margin(f, t, clearance)
             f[FT.past_head] = head
             f[FT.past_n] = n + 1
         f[FT.pos] = x
