@@ -185,6 +185,15 @@ def preview_general(
     if not explicit:  # joystick targets at TD2 and TD3 (Sec. III-G)
         tx2, ty2 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d2, -side1, sway)
         tx3, ty3 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d3, side1, sway)
+    return retarget(pv, T_s, ge, zf1, zf2, ax, ay, n, tx2, ty2, tx3, ty3)
+
+
+@jit_inline
+def retarget(pv, T_s, ge, zf1, zf2, ax, ay, n, tx2, ty2, tx3, ty3):
+    """The horizontal half of :func:`preview_general` toward the CoM targets ``(tx2, ty2)``
+    and ``(tx3, ty3)`` [m] at TD2 and TD3, on the vertical plan already in ``pv`` (the
+    touchdown state, both stances' vertical polynomials and flights: they do not depend on
+    the targets, so a re-targeted preview need not plan them again). Returns the status."""
     pv[PV_TARGET2] = tx2
     pv[PV_TARGET2 + 1] = ty2
     pv[PV_TARGET3] = tx3
@@ -194,6 +203,11 @@ def preview_general(
     py1 = pv[PV_PY1 : PV_PY1 + 6]
     px2 = pv[PV_PX2 : PV_PX2 + 6]
     py2 = pv[PV_PY2 : PV_PY2 + 6]
+    tf1 = pv[PV_TF1]
+    tf2 = pv[PV_TF2]
+    pz1 = pv[PV_PZ1 : PV_PZ1 + 5]
+    pz2 = pv[PV_PZ2 : PV_PZ2 + 5]
+    x1, y1, vx1, vy1 = pv[PV_X_TD1], pv[PV_X_TD1 + 1], pv[PV_V_TD1], pv[PV_V_TD1 + 1]
     s, fx1, rx = horizontal_coefficients(T_s, tf1, x1, vx1, tx2, pz1, zf1, ge, ax, n, px1)
     if s:
         return _failed(pv, s)

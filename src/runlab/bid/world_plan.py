@@ -53,6 +53,7 @@ from runlab.bid.planner import (
     PV_TARGET2,
     PV_TARGET3,
     preview_general,
+    retarget,
 )
 from runlab.bid.world_controller import FLOOR_INSET
 from runlab.bid.world_stones import planned_stone, stone_targets
@@ -86,6 +87,16 @@ def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
     )  # fmt: skip
 
 
+@jit_inline
+def _retarget(cs, cp, z1, z2, tx2, ty2, tx3, ty3):
+    """The last preview toward explicit CoM targets at TD2 and TD3
+    (:func:`runlab.bid.planner.retarget`: its vertical plan kept)."""
+    m = cp[CP_M]
+    return retarget(cs[CS_PV : CS_PV + PV_SIZE], cp[CP_T_S], cp[CP_G] - cs[CS_FHAT + 2] / m, z1,
+                    z2, cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m, int(cp[CP_N_CMP]), tx2, ty2, tx3,
+                    ty3)  # fmt: skip
+
+
 @jit
 def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
     """Preview on the floors ``z1, z2, z3``; then re-targeted (``WorldController.plan_from``:
@@ -100,14 +111,13 @@ def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
     pv = cs[CS_PV : CS_PV + PV_SIZE]
     b0, b1, b2, b3 = pv[PV_TARGET2], pv[PV_TARGET2 + 1], pv[PV_TARGET3], pv[PV_TARGET3 + 1]
     f0 = (pv[PV_FOOT1], pv[PV_FOOT1 + 1], pv[PV_FOOT1 + 2], pv[PV_FOOT1 + 3])
-    status = _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + 1.0, b1 + 1.0, b2 + 0.0,
-                  b3 + 0.0)  # fmt: skip
+    # the vertical plan does not depend on the targets: only its horizontal half re-runs
+    status = _retarget(cs, cp, z1, z2, b0 + 1.0, b1 + 1.0, b2 + 0.0, b3 + 0.0)
     if status:
         return status
     d2 = (pv[PV_FOOT1] - f0[0], pv[PV_FOOT1 + 1] - f0[1], pv[PV_FOOT1 + 2] - f0[2],
           pv[PV_FOOT1 + 3] - f0[3])  # fmt: skip
-    status = _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + 0.0, b1 + 0.0, b2 + 1.0,
-                  b3 + 1.0)  # fmt: skip
+    status = _retarget(cs, cp, z1, z2, b0 + 0.0, b1 + 0.0, b2 + 1.0, b3 + 1.0)
     if status:
         return status
     if onto:
@@ -115,9 +125,9 @@ def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
               pv[PV_FOOT1 + 3] - f0[3])  # fmt: skip
         t2x, t2y, t3x, t3y = stone_targets(stones, k, (b0, b1, b2, b3), f0, d2, d3, held, f1x,
                                            f1y)  # fmt: skip
-        return _run(cs, cp, s, t, at_td, z1, z2, z3, True, t2x, t2y, t3x, t3y)
-    return _run(cs, cp, s, t, at_td, z1, z2, z3, True, b0 + (f1x - f0[0]) / d2[0],
-                b1 + (f1y - f0[1]) / d2[1], b2, b3)  # fmt: skip
+        return _retarget(cs, cp, z1, z2, t2x, t2y, t3x, t3y)
+    return _retarget(cs, cp, z1, z2, b0 + (f1x - f0[0]) / d2[0], b1 + (f1y - f0[1]) / d2[1],
+                     b2, b3)  # fmt: skip
 
 
 @jit_inline

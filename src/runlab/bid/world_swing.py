@@ -20,10 +20,11 @@ from runlab.layout import layout
 
 #: Per foot: position; quintic state (pos, vel, acc rows of x, y, floor line); its time; the
 #: target and arrival; the lift-off time (the phase); flags; the attached offset; the
-#: (target, arrival) the path ahead was sampled for; the counts of samples.
+#: (target, arrival) the path ahead was sampled for; the counts of samples; the highest
+#: sample ahead and behind (a bound that lets the envelope skip the samples too low).
 FT = layout("SwingFoot", pos=3, q=9, t_state=1, target=3, t_arrive=1, t_lift=1, swinging=1,
             attached=1, offset=3, sampled=1, s_target=3, s_arrive=1, n_ahead=1, past_head=1,
-            past_n=1)  # fmt: skip
+            past_n=1, h_ahead=1, h_past=1)  # fmt: skip
 #: Most samples of the path ahead (as :meth:`SwingFeet._ahead`).
 AHEAD_MAX = 1000
 
@@ -56,6 +57,8 @@ def foot_rest(ft, i, x, y, z, t):
     f[FT.past_n] = 0.0
     f[FT.n_ahead] = 0.0
     f[FT.sampled] = 0.0
+    f[FT.h_ahead] = -math.inf
+    f[FT.h_past] = -math.inf
 
 
 @jit_inline
@@ -106,6 +109,7 @@ def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
     f = ft[i]
     t0 = f[FT.t_state]
     t1 = f[FT.t_arrive]
+    f[FT.h_ahead] = -math.inf
     if not t1 > t0:
         f[FT.n_ahead] = 0.0
         return
@@ -116,6 +120,7 @@ def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
         y = _quintic(f, tj, min_time, 1)[0] if stones.shape[0] > 0 else 0.0  # steps: x only
         ahead[i, 0, j] = tj
         ahead[i, 1, j] = ground_heights(edges, heights, stones, x, y) + _margin(f, tj, clearance)
+        f[FT.h_ahead] = max(f[FT.h_ahead], ahead[i, 1, j])
     f[FT.n_ahead] = n
 
 
@@ -147,17 +152,42 @@ def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, st
 
 
 @jit_inline
-def _envelope(f, ahead, past, i, t):
-    """``max_j (h_j - v |t - t_j|)`` over the samples ahead and behind (-inf: none)."""
+def _over_envelope(f, ahead, past, i, t, rz):
+    """``max(rz, max_j (h_j - v |t - t_j|))`` over the samples ahead and behind.
+
+    A sample is at most its height ``h_j``, so those farther than ``(h_max - rz) / v`` in
+    time from ``t`` lie below ``rz`` (by far more than rounding) and cannot change the
+    result: only the samples inside that window are visited (both sample sets are in time
+    order), which gives the same number as visiting all."""
+    hmax = max(f[FT.h_ahead], f[FT.h_past])
+    if hmax < rz:  # every sample lies below rz
+        return rz
+    w = (hmax - rz + 1e-9) / CLEARANCE_SPEED
+    if not math.isfinite(w):  # visit every sample
+        w = math.inf
     env = -math.inf
-    for j in range(int(f[FT.n_ahead])):
+    n = int(f[FT.n_ahead])
+    lo = 0
+    hi = n
+    while lo < hi:  # the first sample ahead at or after t - w
+        mid = (lo + hi) // 2
+        if ahead[i, 0, mid] < t - w:
+            lo = mid + 1
+        else:
+            hi = mid
+    for j in range(lo, n):
+        if ahead[i, 0, j] > t + w:
+            break
         env = max(env, ahead[i, 1, j] - CLEARANCE_SPEED * abs(t - ahead[i, 0, j]))
     cap = past.shape[2]
     head = int(f[FT.past_head])
-    for j in range(int(f[FT.past_n])):
+    for j in range(int(f[FT.past_n]) - 1, -1, -1):  # newest first
         m = (head + j) % cap
-        env = max(env, past[i, 1, m] - CLEARANCE_SPEED * abs(t - past[i, 0, m]))
-    return env
+        if past[i, 0, m] < t - w:
+            break
+        if past[i, 0, m] <= t + w:
+            env = max(env, past[i, 1, m] - CLEARANCE_SPEED * abs(t - past[i, 0, m]))
+    return max(rz, env)
 
 
 @jit
@@ -175,7 +205,7 @@ def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
     tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], t)
     rz = rz + swing_bump(tau, clearance)
     if know:
-        rz = max(rz, _envelope(f, ahead, past, i, t))
+        rz = _over_envelope(f, ahead, past, i, t, rz)
     max_length, top_speed = lim
     if max_length == math.inf:
         return rx, ry, rz, False, False
@@ -242,6 +272,7 @@ def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, stones, c
             m = (head + n) % cap
             past[i, 0, m] = t
             past[i, 1, m] = ground_height(edges, heights, stones, x, y) + _margin(f, t, clearance)
+            f[FT.h_past] = max(f[FT.h_past], past[i, 1, m])
             f[FT.past_head] = head
             f[FT.past_n] = n + 1
         f[FT.pos] = x
