@@ -263,11 +263,14 @@ class SlipEmbeddingController:
         from the measured task state onto them."""
         self._ref_kind = kind
         self._blends = []
-        p, vel, _, _ = task_law.base_refs(self.program(), t)
+        prog = self.program()
+        p, vel, _, _ = task_law.base_refs(prog, t)
         w, wd = self._task_state(q, v)
         self._blends = [Blend(t, self.p.blend_time, w[2 * i:2 * i + 2] - p[2 * i:2 * i + 2],
                               wd[2 * i:2 * i + 2] - vel[2 * i:2 * i + 2]) for i in range(2)]
-        self._program = None
+        for i, blend in enumerate(self._blends):  # the program with its blends: program()'s
+            _put(prog.Qc, prog.Qt, SLOT.blend + i, blend._q)
+        self._program = prog
 
     def _task_state(self, q, v):
         r = self.robot
@@ -296,7 +299,6 @@ class SlipEmbeddingController:
         ``"foot_error"``: touchdown foot x minus its target [m])."""
         self._record = record or _ignore
         self._start_flight(t, q, v, 1 - self.primary)
-        self._program = None
 
     def notify(self, event: str, t: float, q: np.ndarray, v: np.ndarray, leg: int) -> None:
         """React to a contact event (``"touchdown"`` or ``"liftoff"`` of ``leg``).
@@ -327,7 +329,6 @@ class SlipEmbeddingController:
             # The just-lifted leg becomes the secondary; the swing leg becomes primary.
             self.primary = 1 - leg
             self._start_flight(t, q, v, leg)
-        self._program = None
 
     def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
         """The planner's apex decision (foot placement, Sec. IV-B) and the re-aimed foot."""
@@ -375,9 +376,7 @@ class SlipEmbeddingController:
         P[PROG.lo_v : PROG.lo_v + 2] = v0
 
         def put(slot, quintic):
-            n = quintic.coeffs.shape[1]
-            Qc[slot, :, :n] = quintic.coeffs
-            Qt[slot] = quintic.t0, quintic.t1
+            _put(Qc, Qt, slot, quintic)
 
         if self._ref_kind == REF_FLIGHT:
             segs = self._foot_x.segments
@@ -450,6 +449,13 @@ class SlipEmbeddingController:
         if (mode != FLIGHT) == (prog.P[PROG.kind] != REF_FLIGHT):
             self._last_reference = (t, mode, prog, base)
         return tau
+
+
+def _put(Qc: np.ndarray, Qt: np.ndarray, slot: int, quintic: Quintic) -> None:
+    """Write ``quintic`` into the program's quintic ``slot``."""
+    n = quintic.coeffs.shape[1]
+    Qc[slot, :, :n] = quintic.coeffs
+    Qt[slot] = quintic.t0, quintic.t1
 
 
 def _ignore(kind: str, value: Any) -> None:
