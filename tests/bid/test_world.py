@@ -23,6 +23,12 @@ from runlab.bid.planner import (
     PV_TARGET2,
     PV_TF1,
     PV_X_TD1,
+    Accel,
+    Command,
+    CoMState,
+    Floors,
+    Targets,
+    gait,
     preview_general,
 )
 from runlab.bid.plant import WindowForce
@@ -64,10 +70,10 @@ def test_per_step_floors_and_a_known_force_stay_dead_beat(z, vz, vx, vy, zf, acc
     zf1, zf2, zf3 = zf
     ax, ay, az = acc
     pv = np.zeros(PV_SIZE)
-    status = preview_general(0.0, 0.0, zf1 + z, vx, vy, vz, 0.0, False, 0.0, 0.0, 0.0, 0.0,
-                             0.0, 0.0, 1.0, P.T_s, P.g, zf1, zf2, zf3, P.dz_apex, P.dz_TD,
-                             P.d_apex_TD_min, P.dx_com_TD, P.n_cmp, ax, ay, az, True,
-                             tgt[0], tgt[1], tgt[0] + 0.5, -tgt[1], pv)  # fmt: skip
+    status = preview_general(CoMState(0.0, 0.0, 0.0, zf1 + z, vx, vy, vz, False),
+                             Command(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0), gait(P),
+                             Floors(zf1, zf2, zf3), Accel(ax, ay, az),
+                             Targets(True, tgt[0], tgt[1], tgt[0] + 0.5, -tgt[1]), pv)
     assert status == 0
     ge = P.g - az
     # TD1: the flight from the state under the known acceleration, Eq. (7) on floor zf1

@@ -48,7 +48,13 @@ from runlab.bid.planner import (
     STATUS_MESSAGES,
     STATUS_REASONS,
     TOUCHDOWN_BELOW_FLOOR,
+    Accel,
+    Command,
+    CoMState,
+    Floors,
+    Gait,
     Preview,
+    Targets,
     preview_general,
 )
 from runlab.bid.poly import poly
@@ -190,6 +196,13 @@ def stance_feedback(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> None:
 
 
 @jit_inline
+def gait_of(cp: np.ndarray) -> Gait:
+    """The planner's fixed parameters (:class:`~runlab.bid.planner.Gait`) in ``cp``."""
+    return Gait(cp[CP_T_S], cp[CP_G], cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_SWAY],
+                int(cp[CP_N_CMP]))  # fmt: skip
+
+
+@jit_inline
 def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
     """The preview on the flat floor under the known force ``f_hat`` (the planner's known
     acceleration ``f_hat / m``: zero in the paper, :func:`preview_kernel`'s case)."""
@@ -197,10 +210,10 @@ def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
     m = cp[CP_M]
     zf = cp[CP_Z_FLOOR]
     return preview_general(
-        s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nom_x, nom_y, vx, vy, phi, yaw, side,
-        cp[CP_T_S], cp[CP_G], zf, zf, zf, cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN],
-        cp[CP_SWAY], int(cp[CP_N_CMP]), cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m,
-        cs[CS_FHAT + 2] / m, False, 0.0, 0.0, 0.0, 0.0, cs[CS_PV : CS_PV + PV_SIZE],
+        CoMState(t, s[0], s[1], s[2], s[3], s[4], s[5], at_td),
+        Command(nom_x, nom_y, vx, vy, phi, yaw, side), gait_of(cp), Floors(zf, zf, zf),
+        Accel(cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m, cs[CS_FHAT + 2] / m),
+        Targets(False, 0.0, 0.0, 0.0, 0.0), cs[CS_PV : CS_PV + PV_SIZE],
     )  # fmt: skip
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -72,6 +73,74 @@ STATUS_MESSAGES = {
 }
 
 
+class CoMState(NamedTuple):
+    """The measured CoM state the planner starts from: time, position, velocity."""
+
+    t: float  # [s] now
+    x: float  # [m]
+    y: float
+    z: float
+    vx: float  # [m/s]
+    vy: float
+    vz: float
+    at_td: bool  # the state is the touchdown state itself (no flight prediction)
+
+
+class Command(NamedTuple):
+    """The joystick's nominal motion at the state's time (Sec. III-G) and the coming side."""
+
+    x: float  # [m] nominal (sway-free) CoM
+    y: float
+    vx: float  # [m/s] held joystick velocity
+    vy: float
+    phi: float  # [rad] nominal heading
+    yaw: float  # [rad/s] held yaw rate
+    side: float  # side of the next stance leg: +1 left, -1 right
+
+
+class Gait(NamedTuple):
+    """The planner's fixed parameters (:class:`~runlab.bid.params.BIDParams`)."""
+
+    T_s: float  # [s] stance time
+    g: float  # [m/s^2]
+    dz_apex: float  # [m] apex above the floor (Eq. 15)
+    dz_TD: float  # [m] touchdown height above the floor (Eq. 7)
+    d_min: float  # [m] least apex-to-touchdown drop
+    sway: float  # [m] the CoM's sideways offset at touchdown (``dx_com_TD``)
+    n: int  # CMP samples per stance (``n_cmp``)
+
+
+class Floors(NamedTuple):
+    """The floors [m] under stance 1 (TD1), stance 2 (TD2) and at TD3."""
+
+    z1: float
+    z2: float
+    z3: float
+
+
+class Accel(NamedTuple):
+    """A known constant external acceleration [m/s^2] (a force estimate over the mass)."""
+
+    x: float
+    y: float
+    z: float
+
+
+class Targets(NamedTuple):
+    """Explicit CoM targets [m] at TD2 and TD3 (``explicit`` false: the joystick's)."""
+
+    explicit: bool
+    x2: float
+    y2: float
+    x3: float
+    y3: float
+
+
+def gait(p: BIDParams) -> Gait:
+    """The planner's fixed parameters of ``p``."""
+    return Gait(p.T_s, p.g, p.dz_apex, p.dz_TD, p.d_apex_TD_min, p.dx_com_TD, p.n_cmp)
+
+
 @jit
 def sway_target(px, py, vx, vy, phi, yaw, dt, side, sway):
     """Nominal CoM extrapolated by ``dt`` at constant joystick input, plus the sway offset.
@@ -105,46 +174,45 @@ def _stance_then_flight(T_s, g, z_td, vz_td, z_apex, z_floor, dz_TD, d_min, pz):
 
 
 @jit
-def preview_kernel(
-    x, y, z, vx, vy, vz, t_now, at_td, nom_x, nom_y, nom_vx, nom_vy, phi, yaw, side1,
-    T_s, g, z_floor, dz_apex, dz_TD, d_min, sway, n, pv,
-):  # fmt: skip
+def preview_kernel(s, cmd, gp, z_floor, pv):
     """Plan both previewed stances from the CoM state; write into ``pv``; return the status.
 
-    ``at_td`` true means the state is the touchdown state itself (the plan that the stance
-    then executes); otherwise it is a flight state and TD1 is predicted by Eqs. (5)-(7).
-    ``nom_*``, ``phi`` and ``yaw`` are the joystick's nominal CoM, velocity, heading and yaw
-    rate at ``t_now``; ``side1`` is the side of the next stance leg (+1 left, -1 right).
-    The paper's case of :func:`preview_general`: one flat floor, no known external force,
-    the joystick's targets.
+    ``s`` (:class:`CoMState`): ``at_td`` true means the state is the touchdown state itself
+    (the plan that the stance then executes); otherwise it is a flight state and TD1 is
+    predicted by Eqs. (5)-(7). ``cmd`` (:class:`Command`): the joystick's nominal CoM,
+    velocity, heading and yaw rate at ``s.t``, and the side of the next stance leg (+1
+    left, -1 right). ``gp``: :class:`Gait`. The paper's case of :func:`preview_general`:
+    one flat floor ``z_floor``, no known external force, the joystick's targets.
+
+    The three records may come as plain tuples in their fields' order: what a Python caller
+    passes (numba types a plain tuple at each call faster than a named one).
     """
-    return preview_general(
-        x, y, z, vx, vy, vz, t_now, at_td, nom_x, nom_y, nom_vx, nom_vy, phi, yaw, side1,
-        T_s, g, z_floor, z_floor, z_floor, dz_apex, dz_TD, d_min, sway, n,
-        0.0, 0.0, 0.0, False, 0.0, 0.0, 0.0, 0.0, pv,
-    )  # fmt: skip
+    s, cmd, gp = CoMState(*s), Command(*cmd), Gait(*gp)
+    return preview_general(s, cmd, gp, Floors(z_floor, z_floor, z_floor),
+                           Accel(0.0, 0.0, 0.0), Targets(False, 0.0, 0.0, 0.0, 0.0), pv)
 
 
 @jit
-def preview_general(
-    x, y, z, vx, vy, vz, t_now, at_td, nom_x, nom_y, nom_vx, nom_vy, phi, yaw, side1,
-    T_s, g, zf1, zf2, zf3, dz_apex, dz_TD, d_min, sway, n,
-    ax, ay, az, explicit, tx2, ty2, tx3, ty3, pv,
-):  # fmt: skip
+def preview_general(s, cmd, gp, floors, acc, tgt, pv):
     """:func:`preview_kernel` on uneven ground, under a known force, toward given targets.
 
-    - ``zf1``, ``zf2``, ``zf3`` [m]: the floor under stance 1 (TD1), stance 2 (TD2) and at
-      TD3. Each flight's apex target is ``dz_apex`` above the higher of the floors it leaves
+    - ``floors`` (:class:`Floors`) [m]: the floor under stance 1 (TD1), stance 2 (TD2) and
+      at TD3. Each flight's apex target is ``dz_apex`` above the higher of the floors it leaves
       and lands on (Eq. 15), its touchdown height comes from the floor it lands on (Eq. 7),
       and each stance's CMP (Eq. 21) lies on its own floor.
-    - ``ax``, ``ay``, ``az`` [m/s^2]: a known constant external acceleration (a force
+    - ``acc`` (:class:`Accel`) [m/s^2]: a known constant external acceleration (a force
       estimate over the mass). Flights are ballistic under ``g`` plus it (Eqs. 3-7 with the
       effective gravity ``g - az`` and horizontal ``ax``, ``ay``), and the plans leave the leg
       force zero at touchdown and take-off.
-    - ``explicit``: the CoM targets at TD2 and TD3 are ``(tx2, ty2)``, ``(tx3, ty3)`` [m]
-      instead of the joystick's (stepping stones: targets that put the feet on stones).
+    - ``tgt`` (:class:`Targets`): with ``explicit``, the CoM targets at TD2 and TD3 are
+      ``(x2, y2)``, ``(x3, y3)`` [m] instead of the joystick's (stepping stones: targets
+      that put the feet on stones).
     """
-    ge = g - az
+    x, y, z, vx, vy, vz, t_now, at_td = s.x, s.y, s.z, s.vx, s.vy, s.vz, s.t, s.at_td
+    T_s, dz_apex, dz_TD, d_min = gp.T_s, gp.dz_apex, gp.dz_TD, gp.d_min
+    zf1, zf2, zf3 = floors.z1, floors.z2, floors.z3
+    ax, ay = acc.x, acc.y
+    ge = gp.g - acc.z
     if at_td:
         z1, dt1, vz1 = z, 0.0, vz
     else:
@@ -182,18 +250,25 @@ def preview_general(
     d3 = d2 + T_s + tf2
     pv[PV_T_TD2] = t_now + d2
     pv[PV_T_TD3] = t_now + d3
-    if not explicit:  # joystick targets at TD2 and TD3 (Sec. III-G)
-        tx2, ty2 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d2, -side1, sway)
-        tx3, ty3 = sway_target(nom_x, nom_y, nom_vx, nom_vy, phi, yaw, d3, side1, sway)
-    return retarget(pv, T_s, ge, zf1, zf2, ax, ay, n, tx2, ty2, tx3, ty3)
+    if tgt.explicit:
+        tx2, ty2, tx3, ty3 = tgt.x2, tgt.y2, tgt.x3, tgt.y3
+    else:  # joystick targets at TD2 and TD3 (Sec. III-G)
+        c = cmd
+        tx2, ty2 = sway_target(c.x, c.y, c.vx, c.vy, c.phi, c.yaw, d2, -c.side, gp.sway)
+        tx3, ty3 = sway_target(c.x, c.y, c.vx, c.vy, c.phi, c.yaw, d3, c.side, gp.sway)
+    return retarget(pv, gp, floors, acc, tx2, ty2, tx3, ty3)
 
 
 @jit_inline
-def retarget(pv, T_s, ge, zf1, zf2, ax, ay, n, tx2, ty2, tx3, ty3):
+def retarget(pv, gp, floors, acc, tx2, ty2, tx3, ty3):
     """The horizontal half of :func:`preview_general` toward the CoM targets ``(tx2, ty2)``
     and ``(tx3, ty3)`` [m] at TD2 and TD3, on the vertical plan already in ``pv`` (the
     touchdown state, both stances' vertical polynomials and flights: they do not depend on
-    the targets, so a re-targeted preview need not plan them again). Returns the status."""
+    the targets, so a re-targeted preview need not plan them again): of the :class:`Gait`
+    ``gp``, the :class:`Floors` ``floors`` (TD3's unused) and the known :class:`Accel`
+    ``acc``. Returns the status."""
+    T_s, n, zf1, zf2, ax, ay = gp.T_s, gp.n, floors.z1, floors.z2, acc.x, acc.y
+    ge = gp.g - acc.z
     pv[PV_TARGET2] = tx2
     pv[PV_TARGET2 + 1] = ty2
     pv[PV_TARGET3] = tx3
@@ -326,10 +401,11 @@ def plan_preview(
     if side not in (1, -1):
         raise InvalidParameter("side", side, "+1 (left) or -1 (right)")
     pv = np.zeros(PV_SIZE)
+    # plain tuples in the records' order (CoMState, Command, Gait): typed faster per call
     status = preview_kernel(
-        *pos, *vel, 0.0, bool(at_touchdown), nom[0], nom[1], joy[0], joy[1],
-        _finite("heading", heading), joy[2], float(side), p.T_s, p.g, p.z_floor, p.dz_apex,
-        p.dz_TD, p.d_apex_TD_min, p.dx_com_TD, p.n_cmp, pv,
+        (0.0, *pos, *vel, bool(at_touchdown)),
+        (nom[0], nom[1], joy[0], joy[1], _finite("heading", heading), joy[2], float(side)),
+        (p.T_s, p.g, p.dz_apex, p.dz_TD, p.d_apex_TD_min, p.dx_com_TD, p.n_cmp), p.z_floor, pv,
     )  # fmt: skip
     if status:
         raise InfeasiblePlan(STATUS_REASONS[status],

@@ -29,7 +29,7 @@ reproduces :func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
   landing foot still above the ground at the planned touchdown (lower ground, or a leg too
   short to reach) goes on down with the body until it meets it (a late touchdown).
 - **Known terrain** (``terrain``, ``known=True``): the planner uses the floor under each
-  previewed stance (Eqs. 5-7 and 8-17 per step: ``preview_general``'s ``zf1, zf2, zf3``),
+  previewed stance (Eqs. 5-7 and 8-17 per step: ``preview_general``'s ``Floors``),
   looked up at the previewed foot targets (iterated to a fixed point); the coming foot
   target is held on its floor in flight, and the swing clears the map.
 - **Stepping stones** (``stones``): stance ``k`` goes onto stone ``k``: in flight the foot

@@ -32,6 +32,12 @@ from runlab.bid.planner import (
     PV_T_TD2,
     PV_TARGET2,
     PV_TARGET3,
+    Accel,
+    Command,
+    CoMState,
+    Floors,
+    Targets,
+    gait,
     preview_general,
 )
 from runlab.bid.swing import swing_reference
@@ -58,6 +64,7 @@ class WorldController:
     def __init__(self, p: BIDParams, o, terrain, leg: int) -> None:
         self.p, self.o, self.terrain = p, o, terrain
         self.pv = np.zeros(PV_SIZE)
+        self.gait = gait(p)  # the planner's fixed parameters
         self.leg = leg  # stance leg in stance, next stance leg in flight
         self.stance = False
         self.k = 0  # index of the next (or current) stance
@@ -97,17 +104,17 @@ class WorldController:
         return z1, t.height_at(*self.target[other, :2]), t.height_at(t3[0], t3[1])
 
     def _run(self, s, t, at_td, zf, targets=None) -> int:
-        p, a = self.p, self.f_hat / self.p.m
+        a = self.f_hat / self.p.m
         t0, nx, ny, vx, vy, phi, yaw = self.tick
         kk = t - t0
         side = 1.0 if self.leg == 0 else -1.0
         exp = targets is not None
         tx2, ty2, tx3, ty3 = targets if exp else (0.0, 0.0, 0.0, 0.0)
         return preview_general(
-            s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nx + vx * kk, ny + vy * kk, vx, vy,
-            phi + yaw * kk, yaw, side, p.T_s, p.g, zf[0], zf[1], zf[2], p.dz_apex, p.dz_TD,
-            p.d_apex_TD_min, p.dx_com_TD, p.n_cmp, a[0], a[1], a[2], exp, tx2, ty2, tx3, ty3,
-            self.pv,
+            CoMState(t, s[0], s[1], s[2], s[3], s[4], s[5], at_td),
+            Command(nx + vx * kk, ny + vy * kk, vx, vy, phi + yaw * kk, yaw, side), self.gait,
+            Floors(zf[0], zf[1], zf[2]), Accel(a[0], a[1], a[2]),
+            Targets(exp, tx2, ty2, tx3, ty3), self.pv,
         )  # fmt: skip
 
     def plan_from(self, s, t, at_td, zf, foot1=None, stones=None) -> int:

@@ -4,7 +4,7 @@ foothold held on its known floor, and stances planned around the foot where it l
 The kernels are :class:`runlab.bid.world_controller.WorldController`'s decisions (without
 stepping stones) on the controller state ``cs`` of :mod:`runlab.bid.controller` plus the
 world's part ``wc`` (layout :data:`WC`), around the compiled planner
-(:func:`runlab.bid.planner.preview_general`: floors ``zf1, zf2, zf3``, the known force
+(:func:`runlab.bid.planner.preview_general`: the floors ``Floors``, the known force
 ``f_hat`` as an acceleration, explicit CoM targets at TD2 and TD3). The map the controller
 knows is a :mod:`runlab.bid.ground` table; on unforeseen ground (``know`` False) it believes
 the floor of its last stance.
@@ -15,15 +15,11 @@ from __future__ import annotations
 from runlab._jit import jit, jit_inline
 from runlab.bid.controller import (
     CP_D_MIN,
-    CP_DZ_APEX,
     CP_DZ_TD,
     CP_G,
     CP_KD,
     CP_KP,
     CP_M,
-    CP_N_CMP,
-    CP_SWAY,
-    CP_T_S,
     CS_FB,
     CS_FEET,
     CS_FHAT,
@@ -38,6 +34,7 @@ from runlab.bid.controller import (
     CS_TS,
     STANCE,
     feedback_force,
+    gait_of,
 )
 from runlab.bid.flight import touchdown_height
 from runlab.bid.ground import ground_height, ground_margin, ground_project
@@ -52,6 +49,11 @@ from runlab.bid.planner import (
     PV_T_TD2,
     PV_TARGET2,
     PV_TARGET3,
+    Accel,
+    Command,
+    CoMState,
+    Floors,
+    Targets,
     preview_general,
     retarget,
 )
@@ -80,10 +82,10 @@ def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
     phi, yaw = cs[CS_TICK + 5], cs[CS_TICK + 6]
     side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
     return preview_general(
-        s[0], s[1], s[2], s[3], s[4], s[5], t, at_td, nx + vx * kk, ny + vy * kk, vx, vy,
-        phi + yaw * kk, yaw, side, cp[CP_T_S], cp[CP_G], z1, z2, z3, cp[CP_DZ_APEX],
-        cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_SWAY], int(cp[CP_N_CMP]), ax, ay, az, explicit, tx2,
-        ty2, tx3, ty3, cs[CS_PV : CS_PV + PV_SIZE],
+        CoMState(t, s[0], s[1], s[2], s[3], s[4], s[5], at_td),
+        Command(nx + vx * kk, ny + vy * kk, vx, vy, phi + yaw * kk, yaw, side), gait_of(cp),
+        Floors(z1, z2, z3), Accel(ax, ay, az), Targets(explicit, tx2, ty2, tx3, ty3),
+        cs[CS_PV : CS_PV + PV_SIZE],
     )  # fmt: skip
 
 
@@ -92,9 +94,9 @@ def _retarget(cs, cp, z1, z2, tx2, ty2, tx3, ty3):
     """The last preview toward explicit CoM targets at TD2 and TD3
     (:func:`runlab.bid.planner.retarget`: its vertical plan kept)."""
     m = cp[CP_M]
-    return retarget(cs[CS_PV : CS_PV + PV_SIZE], cp[CP_T_S], cp[CP_G] - cs[CS_FHAT + 2] / m, z1,
-                    z2, cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m, int(cp[CP_N_CMP]), tx2, ty2, tx3,
-                    ty3)  # fmt: skip
+    return retarget(cs[CS_PV : CS_PV + PV_SIZE], gait_of(cp), Floors(z1, z2, z2),
+                    Accel(cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m, cs[CS_FHAT + 2] / m), tx2, ty2,
+                    tx3, ty3)  # fmt: skip
 
 
 @jit
