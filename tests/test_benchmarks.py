@@ -1,24 +1,24 @@
 """Every benchmark runs to the end on tiny sizes (``--smoke``), so that none can rot.
 
-Each ``benchmarks/bench_*.py`` runs in a subprocess with this interpreter, on the runlab
-sources this process imports, and must exit 0 and print its ratios (:data:`PRINTS`: lines
-it prints only once it has measured them). A new benchmark fails here until it takes
-``--smoke`` and is listed in :data:`PRINTS`. The figures themselves are not checked: they
-are measurements, and tiny sizes make them noisy.
+Each ``benchmarks/bench_*.py`` runs as ``__main__`` in this process (on the runlab sources
+it imports, already compiled: no interpreter start or import per benchmark), and must exit
+0 and print its ratios (:data:`PRINTS`: lines it prints only once it has measured them).
+A new benchmark fails here until it takes ``--smoke`` and is listed in :data:`PRINTS`. The
+figures themselves are not checked: they are measurements, and tiny sizes make them noisy.
 """
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import math
 import os
-import subprocess
+import runpy
 import sys
 from pathlib import Path
 
 import pytest
-
-import runlab
 
 ROOT = Path(__file__).resolve().parents[1]
 BENCHMARKS = ROOT / "benchmarks"
@@ -43,21 +43,29 @@ FAST_PATH_RATIOS = ("noise", "delay", "model error", "push", "TSLIP-VPPC", "tick
                     "MuJoCo", "observer", "terrain, known", "terrain, unknown",
                     "stepping stones", "leg limits")  # fmt: skip
 
-#: A smoke run takes seconds; this only stops a benchmark that ignores ``--smoke``.
-TIMEOUT_S = 180
-
-
 def run_smoke(name: str, *extra: str) -> str:
-    """Run ``benchmarks/name --smoke`` and return its output (stdout and stderr)."""
-    src = str(Path(runlab.__file__).resolve().parents[1])  # the sources under test
-    path = os.pathsep.join([src, os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep)
-    env = {**os.environ, "PYTHONPATH": path, "MPLBACKEND": "Agg", "TERM": "dumb"}
-    done = subprocess.run([sys.executable, str(BENCHMARKS / name), "--smoke", *extra],
-                          cwd=ROOT, env=env, capture_output=True, text=True,
-                          timeout=TIMEOUT_S)  # fmt: skip
-    out = done.stdout + done.stderr
-    assert done.returncode == 0, f"{name} --smoke exited {done.returncode}:\n{out[-3000:]}"
-    return out
+    """Run ``benchmarks/name --smoke`` as its own ``__main__``, in this process (the sources
+    under test, already imported and compiled), and return what it printed. The process's
+    CPU affinity, which a benchmark may pin, is restored."""
+    out = io.StringIO()
+    argv = sys.argv
+    cpus = os.sched_getaffinity(0) if hasattr(os, "sched_getaffinity") else None
+    sys.argv = [str(BENCHMARKS / name), "--smoke", *extra]
+    sys.path.insert(0, str(BENCHMARKS))  # as for a script: its siblings import
+    code = 0
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(out):
+            runpy.run_path(str(BENCHMARKS / name), run_name="__main__")
+    except SystemExit as done:
+        code = done.code or 0
+    finally:
+        sys.argv = argv
+        sys.path.remove(str(BENCHMARKS))
+        if cpus is not None:
+            os.sched_setaffinity(0, cpus)
+    text = out.getvalue()
+    assert code == 0, f"{name} --smoke exited {code}:\n{text[-3000:]}"
+    return text
 
 
 def test_every_benchmark_has_a_smoke_mode() -> None:
