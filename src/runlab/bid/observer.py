@@ -54,6 +54,19 @@ def observer_update(ob: np.ndarray, m: float, g: float, tau: float, dt: float, v
     ob[OB_F_HAT + 2] = (pz - ob[OB_P0 + 2] - ob[OB_INTEGRAL + 2]) / tau
 
 
+@jit_inline
+def observe_tick(ob: np.ndarray, s: np.ndarray, noise: np.ndarray, k: int, m: float, g: float,
+                 tau: float, dt: float, impulse: np.ndarray) -> None:  # fmt: skip
+    """:func:`observer_update` at control tick ``k`` of a loop: the CoM velocity of the state
+    ``s`` as the robot measures it (plus row ``k`` of ``noise`` [m/s], when there is any)."""
+    vx, vy, vz = s[3], s[4], s[5]
+    if noise.shape[0] > 0:
+        vx += noise[k, 0]
+        vy += noise[k, 1]
+        vz += noise[k, 2]
+    observer_update(ob, m, g, tau, dt, vx, vy, vz, impulse)
+
+
 class MomentumObserver:
     """The force estimate ``f_hat`` [N] from sampled velocities and commanded impulses
     (:func:`observer_update` on its own state).

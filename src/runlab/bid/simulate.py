@@ -51,7 +51,7 @@ from runlab.bid.controller import (
     guard_height,
 )
 from runlab.bid.horizontal import cmp_limit
-from runlab.bid.observer import OB_F_HAT, OB_SIZE, observer_update
+from runlab.bid.observer import OB_F_HAT, OB_SIZE, observe_tick
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import PV_TARGET2, STATUS_MESSAGES, STATUS_REASONS
 from runlab.bid.plant import (
@@ -262,12 +262,7 @@ def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection,
     for k in range(nsteps + 1):
         t = k * dt
         if tau_ob > 0.0:  # the observer samples the velocity at the tick
-            vx, vy, vz = s[3], s[4], s[5]
-            if noise.shape[0] > 0:
-                vx += noise[k, 0]
-                vy += noise[k, 1]
-                vz += noise[k, 2]
-            observer_update(ob, mc, gc, tau_ob, dt, vx, vy, vz, impulse)
+            observe_tick(ob, s, noise, k, mc, gc, tau_ob, dt, impulse)
             for i in range(3):
                 cs[CS_FHAT + i] = ob[OB_F_HAT + i]
                 rec[k, R_FHAT + i] = ob[OB_F_HAT + i]

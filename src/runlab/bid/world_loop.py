@@ -44,7 +44,7 @@ from runlab.bid.controller import (
     controller_advance,
 )
 from runlab.bid.ground import ground_height, stone_under
-from runlab.bid.observer import OB_F_HAT, observer_update
+from runlab.bid.observer import OB_F_HAT, observe_tick
 from runlab.bid.planner import PV_TARGET2
 from runlab.bid.plant import flight_advance, limited_leg_force, stance_rk4, touchdown_within
 from runlab.bid.plausibility import plausibility_status
@@ -174,12 +174,7 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
             for j in range(3):
                 cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
         if tau_ob > 0.0:
-            vx, vy, vz = s[3], s[4], s[5]
-            if noise.shape[0] > 0:
-                vx += noise[k, 0]
-                vy += noise[k, 1]
-                vz += noise[k, 2]
-            observer_update(ob, m, g, tau_ob, dt, vx, vy, vz, impulse)
+            observe_tick(ob, s, noise, k, m, g, tau_ob, dt, impulse)
             for i in range(3):
                 cs[CS_FHAT + i] = ob[OB_F_HAT + i]
         cs[CS_TICK] = t
