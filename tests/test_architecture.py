@@ -171,8 +171,7 @@ def test_the_rules_find_the_known_controllers_loops_and_plants():
     print("controllers:", *CONTROLLERS, "\nloops:", *LOOPS, "\nplants:", *PLANTS)
     known = {
         "controllers": ({"runlab.biped.controller", "runlab.biped.planners",
-                         "runlab.biped.tslip_vppc", "runlab.bid.controller",
-                         "runlab.bid.world_controller"}, CONTROLLERS),
+                         "runlab.biped.tslip_vppc", "runlab.bid.controller"}, CONTROLLERS),
         "loops": ({"runlab.biped.simulate", "runlab.biped.compiled_loop", "runlab.biped.run",
                    "runlab.biped.mujoco_plant", "runlab.bid.simulate", "runlab.bid.world",
                    "runlab.slip.closed_loop"}, LOOPS),

@@ -1,17 +1,22 @@
-"""The compiled world loop (``runlab.bid.world_loop``) against the Python world loop it
-replaces for swinging feet, contact, step terrain, stepping stones and leg limits: the same
-numbers, bit for bit, on every record."""
+"""The world loop (``runlab.bid.world_loop``) compiled over a ground table against its own
+code run as Python on a user's ground (``ground_twin``): a ground class of the user's that
+answers as ``Steps`` does gives the same numbers, bit for bit, on every record, for swinging
+feet, contact, step terrain and leg limits; and on stepping stones the twin with the table's
+own kernels gives the compiled loop's."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
 
-from runlab.bid import BIDParams, world
+from runlab.bid import BIDParams, ground, world, world_loop
 from runlab.bid.plant import WindowForce
 from runlab.bid.steering import constant
-from runlab.bid.terrain import SteppingStones, Steps, Stone, course, platform
+from runlab.bid.terrain import Flat, SteppingStones, Steps, Stone, course, platform
 from runlab.bid.world import LegLimits, WorldOptions, simulate_world
+from runlab.errors import InvalidParameter
 
 STEP = Steps((1.5,), (0.0, 0.1))
 CASES = {
@@ -33,30 +38,62 @@ STONES = {
 }  # fmt: skip
 
 
-def _run(o, python, speed=2.0, force=-50.0):
+class UserGround:
+    """A user's ground: no compiled table, only the methods, here answering as ``inner``."""
+
+    def __init__(self, inner):
+        self.inner = inner
+
+    def height_at(self, x, y):
+        return self.inner.height_at(x, y)
+
+    def heights_at(self, xs, ys):
+        return self.inner.heights_at(xs, ys)
+
+    def margin(self, x, y):
+        return self.inner.margin(x, y)
+
+    def project(self, x, y, height, inset=0.0):
+        return self.inner.project(x, y, height, inset)
+
+
+def _run(o, speed=2.0, force=-50.0):
     push = WindowForce((0.0, force, 0.0), 0.8, 1.2)
-    if python:  # no table: the Python world loop
-        mp = pytest.MonkeyPatch()
-        mp.setattr(world, "ground_table", lambda ground: None)
-    try:
-        return simulate_world(BIDParams(), 2.5, 1e-3, constant(speed), push,
-                              vel0=(speed, 0.0, 0.0), options=o)  # fmt: skip
-    finally:
-        if python:
-            mp.undo()
+    return simulate_world(BIDParams(), 2.5, 1e-3, constant(speed), push,
+                          vel0=(speed, 0.0, 0.0), options=o)  # fmt: skip
+
+
+def _users(o):
+    return dataclasses.replace(o, terrain=UserGround(o.terrain or Flat()))
 
 
 @pytest.mark.parametrize("name", list(CASES))
-def test_compiled_world_loop_reproduces_the_python_loop(name):
-    _same(_run(CASES[name], False), _run(CASES[name], True))
+def test_the_world_loop_on_a_users_ground_is_the_compiled_loop_run_as_python(name):
+    o = CASES[name]
+    _same(_run(o), _run(_users(o)))
+
+
+@pytest.mark.parametrize("name", ["course", "pit"])
+def test_the_world_loops_python_twin_on_stones_is_the_compiled_loop(name, monkeypatch):
+    o = WorldOptions(stones=STONES[name], observer_tau=0.2)
+    a = _run(o, 1.15, -10.0)
+    # the loop and every kernel on its way to the ground as Python, on the stones' table
+    kernels = (ground.ground_height, ground.ground_heights, ground.ground_margin,
+               ground.ground_project, ground.stone_under)  # fmt: skip
+    twin = world_loop.python_twin(world_loop.world_loop, {k: k.py_func for k in kernels})
+    monkeypatch.setattr(world, "world_loop", twin)
+    b = _run(o, 1.15, -10.0)
+    assert a.failure is not None or a.touchdowns["t"].size > 3
+    b.engine, b.engine_reason = "python", "no compiled table"
+    _same(a, b)
 
 
 @pytest.mark.parametrize("name", list(STONES))
-def test_compiled_world_loop_reproduces_the_python_loop_on_stones(name):
+def test_the_compiled_world_loop_crosses_or_fails_on_stones(name):
     o = WorldOptions(stones=STONES[name], observer_tau=0.2)
-    a, b = _run(o, False, 1.15, -10.0), _run(o, True, 1.15, -10.0)
+    a = _run(o, 1.15, -10.0)
+    assert a.engine == "compiled"
     assert a.failure is not None or a.touchdowns["t"].size > 3
-    _same(a, b)
 
 
 def _same(a, b):
@@ -76,3 +113,26 @@ def _same(a, b):
         assert (a.failure.reason, a.failure.message, a.failure.time) == (
             b.failure.reason, b.failure.message, b.failure.time)  # fmt: skip
         assert np.array_equal(a.failure.state, b.failure.state)
+
+
+class OnlyHeight:
+    """The least a user's ground needs: ``height_at``."""
+
+    def __init__(self, z):
+        self.z = z
+
+    def height_at(self, x, y):
+        return self.z
+
+
+def test_a_ground_with_only_height_at_runs_as_the_flat_floor_does():
+    o = WorldOptions(terrain=Flat(0.0), known=False, swing_clearance=0.15)
+    a, b = _run(o), _run(dataclasses.replace(o, terrain=OnlyHeight(0.0)))
+    _same(a, b)
+    assert a.failure is None and a.stances["t_td"].size > 5
+
+
+@pytest.mark.parametrize("bad", [3.0, "steps", object()])
+def test_a_terrain_without_height_at_is_refused_by_name(bad):
+    with pytest.raises(InvalidParameter, match=r"WorldOptions\.terrain"):
+        WorldOptions(terrain=bad)

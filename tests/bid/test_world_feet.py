@@ -1,4 +1,4 @@
-"""The world loop's feet (runlab.bid.world_feet): a foot gets to its foothold by swinging,
+"""The world loop's feet (runlab.bid.world_swing): a foot gets to its foothold by swinging,
 clears the ground the controller knows and meets the ground it does not know."""
 
 from __future__ import annotations

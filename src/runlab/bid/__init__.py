@@ -13,7 +13,7 @@ the dead-beat boundary conditions (Eqs. 8-20), focuses the leg forces on a point
 - beyond the paper: :mod:`runlab.bid.terrain` (height maps, stepping stones) and
   :mod:`runlab.bid.world` (:func:`simulate_world`: known and unforeseen terrain, stepping
   stones, a disturbance observer, leg limits), with feet that swing to their footholds
-  (:mod:`runlab.bid.world_feet`) and an observer of what a robot measures
+  (:mod:`runlab.bid.world_swing`) and an observer of what a robot measures
   (:mod:`runlab.bid.observer`).
 """
 

@@ -80,8 +80,9 @@ def ground_height(edges: np.ndarray, heights: np.ndarray, stones: np.ndarray, x:
 
 
 @jit_inline
-def ground_margin(edges: np.ndarray, x: float) -> float:
-    """Distance along x [m] to the nearest edge (:meth:`Steps.margin`; inf: none)."""
+def ground_margin(edges: np.ndarray, x: float, y: float) -> float:
+    """Distance along x [m] from ``(x, y)`` [m] to the nearest edge (:meth:`Steps.margin`;
+    inf: none)."""
     best = math.inf
     for e in edges:
         best = min(best, abs(x - e))
@@ -89,10 +90,11 @@ def ground_margin(edges: np.ndarray, x: float) -> float:
 
 
 @jit_inline
-def ground_project(edges: np.ndarray, heights: np.ndarray, x: float, height: float,
-                   inset: float) -> float:  # fmt: skip
-    """The x [m] nearest ``x`` on ground of ``height`` [m], ``inset`` [m] from its edges
-    (:meth:`Steps.project`; ``x`` itself where no such ground exists)."""
+def ground_project(edges: np.ndarray, heights: np.ndarray, x: float, y: float, height: float,
+                   inset: float) -> tuple[float, float]:  # fmt: skip
+    """The point [m] nearest ``(x, y)`` on ground of ``height`` [m], ``inset`` [m] from its
+    edges (:meth:`Steps.project`: the same ``y``; ``(x, y)`` itself where no such ground
+    exists)."""
     best = math.nan
     found = False
     for j in range(heights.size):
@@ -104,7 +106,7 @@ def ground_project(edges: np.ndarray, heights: np.ndarray, x: float, height: flo
         if not found or abs(px - x) < abs(best - x):
             best = px
             found = True
-    return best if found else x
+    return (best, y) if found else (x, y)
 
 
 @jit_inline

@@ -5,7 +5,7 @@ CMP of its coming stance, at touchdown. In between it follows a smooth reference
 lift-off point: a quintic smoothstep in x and y (zero velocity and acceleration at both
 ends) and a quartic bump in z, ``SWING_CLEARANCE`` above the floor at mid-swing.
 
-Beyond the paper (:mod:`runlab.bid.world_feet`) a foot's target moves while it swings; the
+Beyond the paper (:mod:`runlab.bid.world_swing`) a foot's target moves while it swings; the
 foot then re-plans its way there from where it is: :func:`min_jerk`, the quintic from the
 foot's position, velocity and acceleration to rest at the target, which is the smoothstep
 above when the target stays put (and so continues it), and :func:`swing_bump` on top of it.

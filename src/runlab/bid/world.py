@@ -8,17 +8,17 @@ is :func:`runlab.bid.simulate`'s compiled loop with those options as its inputs
 (:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, contact, known and unforeseen
 terrain (:class:`~runlab.bid.terrain.Flat`, :class:`~runlab.bid.terrain.Steps`), stepping
 stones (:class:`~runlab.bid.terrain.SteppingStones`) and leg limits run in the compiled loop
-of :mod:`runlab.bid.world_loop`. Only a ground of another type (one with no compiled table,
-:func:`runlab.bid.ground.ground_table`) runs in a Python loop around the compiled planner
-(:func:`runlab.bid.planner.preview_general`), the controller's force law and the plant's
-RK4: the reference the compiled loop reproduces number for number
-(``tests/bid/test_world_compiled.py``). The run says which loop ran and why
-(:attr:`WorldRun.engine`, :attr:`WorldRun.engine_reason`). With every extension off it
+of :mod:`runlab.bid.world_loop`. A ground of another type (a user's, with no compiled table,
+:func:`runlab.bid.ground.ground_table`) runs that loop's own code as Python, with the
+ground's methods in place of the table's kernels
+(:func:`runlab.bid.world_loop.ground_twin`; on a table's ground it gives the compiled
+loop's numbers bit for bit, ``tests/bid/test_world_compiled.py``). The run says which loop
+ran and why (:attr:`WorldRun.engine`, :attr:`WorldRun.engine_reason`). With every extension off it
 reproduces :func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
 
 - **Feet.** On the paper's flat floor without leg limits the feet are the paper's (a foot is
   put at its stance plan's mean CMP at touchdown). Everywhere else a foot gets to its
-  foothold only by swinging (:mod:`runlab.bid.world_feet`): it re-plans its way from where it
+  foothold only by swinging (:mod:`runlab.bid.world_swing`): it re-plans its way from where it
   is whenever its target moves, clears the ground the controller knows, and touches down
   where it is; the stance is planned around that foothold. Nothing moves a foot at
   touchdown.
@@ -34,7 +34,7 @@ reproduces :func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
   target is held on its floor in flight, and the swing clears the map.
 - **Stepping stones** (``stones``): stance ``k`` goes onto stone ``k``: in flight the foot
   target after next goes to its stone's centre, the coming one where the dynamics put it
-  (:class:`~runlab.bid.world_controller.WorldController`). A foot that lands off its stone
+  (:func:`runlab.bid.world_plan.world_control`). A foot that lands off its stone
   fails the run (``missed_stone``).
 - **Unforeseen terrain** (``known=False``): the controller believes the ground is where its
   last stance foot stood; it finds the real one by contact, and plans the stance from the
@@ -65,15 +65,12 @@ from typing import Any
 import numpy as np
 
 from runlab.bid.controller import CS_LEG, CS_SIZE, CS_TARGET, BIDController, controller_params
-from runlab.bid.ground import ground_table
-from runlab.bid.observer import OB_SIZE, MomentumObserver
+from runlab.bid.ground import STONE, GroundTable, ground_table
+from runlab.bid.observer import OB_SIZE
 from runlab.bid.params import BIDParams
 from runlab.bid.plant import (
     NO_LIMITS,
-    flight_advance,
-    limited_leg_force,
     sample_force,
-    stance_rk4,
 )
 from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
@@ -89,7 +86,6 @@ from runlab.bid.simulate import (
     BIDRun,
     LoopOutput,
     WorldInputs,
-    _record_apex,
     loop_series,
     run_loop,
 )
@@ -97,21 +93,6 @@ from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.bid.swing import SWING_CLEARANCE
 from runlab.bid.terrain import Flat, SteppingStones
 from runlab.bid.vertical import INPUT_LIMIT
-from runlab.bid.world_contact import (
-    COM_BELOW_GROUND,
-    CONTACT_TOL,
-    MESSAGES,
-    MISSED_STONE,
-    NON_FINITE,
-    REASONS,
-    STUBBED,
-    fail,
-    flight_event,
-    tick_failure,
-    touchdown_event,
-)
-from runlab.bid.world_controller import WorldController
-from runlab.bid.world_feet import SwingFeet
 from runlab.bid.world_loop import (
     DETAIL,
     EV,
@@ -120,9 +101,18 @@ from runlab.bid.world_loop import (
     ST_KIND,
     TD,
     WST_SIZE,
+    ground_twin,
     world_loop,
 )
 from runlab.bid.world_plan import WC
+from runlab.bid.world_status import (
+    CONTACT_TOL,
+    MESSAGES,
+    MISSED_STONE,
+    REASONS,
+    STUBBED,
+    fail,
+)
 from runlab.bid.world_swing import AHEAD_MAX, FT, foot_lift, past_capacity
 from runlab.errors import InvalidParameter
 from runlab.hybrid.failure import Failure
@@ -130,6 +120,7 @@ from runlab.parameters import int_param, param, real, tuple_param, validate, vec
 
 __all__ = ["CONTACT_TOL", "MESSAGES", "REASONS", "LegLimits", "WorldOptions", "WorldRun",
            "simulate_world"]  # fmt: skip
+
 
 @dataclass(frozen=True)
 class LegLimits:
@@ -160,7 +151,10 @@ class WorldOptions:
     Attributes
     ----------
     terrain : object or None
-        The real ground (:mod:`runlab.bid.terrain`); None: flat at ``p.z_floor``.
+        The real ground (:mod:`runlab.bid.terrain`: ``Flat``, ``Steps``; or any object with
+        ``height_at(x, y)`` [m], and optionally ``heights_at(xs, ys)``, ``margin(x, y)`` and
+        ``project(x, y, height, inset)`` as :class:`~runlab.bid.terrain.Steps` has them);
+        None: flat at ``p.z_floor``.
     known : bool
         The controller knows ``terrain`` (True), or believes the ground is at its last stance
         foot's height and finds the real one by contact (False).
@@ -202,6 +196,10 @@ class WorldOptions:
         if self.stones is not None and not self.known:
             raise InvalidParameter("WorldOptions.known", self.known,
                                    "True with stepping stones (the course is known)")  # fmt: skip
+        if self.terrain is not None and not callable(getattr(self.terrain, "height_at", None)):
+            raise InvalidParameter("WorldOptions.terrain", self.terrain,
+                                   "a ground with a height_at(x, y) method (Flat, Steps, "
+                                   "or one of your own), or None")  # fmt: skip
         if self.limits is not None and not isinstance(self.limits, LegLimits):
             raise InvalidParameter("WorldOptions.limits", self.limits, "a LegLimits or None")
         if self.observer_noise > 0.0 and self.observer_tau == 0.0:
@@ -239,7 +237,8 @@ class WorldRun(BIDRun):
     engine : str
         Which loop ran: ``"compiled"`` (:func:`runlab.bid.simulate.run_loop` or
         :func:`runlab.bid.world_loop.world_loop`) or ``"python"`` (a ground with no compiled
-        table, :func:`runlab.bid.ground.ground_table`).
+        table, :func:`runlab.bid.ground.ground_table`: the world loop's own code as Python,
+        :func:`runlab.bid.world_loop.ground_twin`).
     engine_reason : str
         Why that loop.
     """
@@ -261,34 +260,6 @@ class WorldRun(BIDRun):
 def _limits(limits: LegLimits | None) -> tuple[float, float]:
     """``(max_length, max_force)`` of :func:`runlab.bid.plant.limited_leg_force`."""
     return NO_LIMITS if limits is None else (limits.max_length, limits.max_force)
-
-
-def _stance_step(s, h, ctrl, fe, p, limits, counts) -> np.ndarray:
-    """One RK4 step of the stance over ``h`` (:func:`runlab.bid.plant.stance_rk4`, the leg's
-    limits included); returns the commanded leg-force impulse [N s] over it (Simpson's rule
-    on the command at the RK nodes: exact for Eq. 28's polynomial)."""
-    ts = ctrl.ts
-    f_leg = np.array([ctrl.leg_force(ts), ctrl.leg_force(ts + 0.5 * h), ctrl.leg_force(ts + h)])
-    over, capped = stance_rk4(s, h, f_leg, ctrl.foot, fe, p.m, p.g, p.projection, _WORK,
-                              _limits(limits))  # fmt: skip
-    counts["leg_overstretched"] += int(over)
-    counts["force_capped"] += int(capped)
-    return h * (f_leg[0] + 4.0 * f_leg[1] + f_leg[2]) / 6.0
-
-
-_WORK = np.zeros((5, 6))
-
-
-@dataclass
-class _Run:
-    """The loop's state besides the controller's."""
-
-    ground: Any
-    feet: SwingFeet | None
-    counts: dict
-    stances: list = field(default_factory=list)
-    touchdowns: list = field(default_factory=list)
-    failure: Failure | None = None
 
 
 def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float = 1e-3,
@@ -350,122 +321,21 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     table = ground_table(ground)
     name = type(ground).__name__
     if table is not None:
-        run = _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick,
+        run = _compiled_terrain(p, o, s, z0, ground, table, world_loop, duration, dt, joystick,
                                 external_force, first_leg, bounds, max_stances)  # fmt: skip
         run.engine_reason = (f"swinging feet on a {name} ground: the compiled world loop "
                              "(runlab.bid.world_loop)")  # fmt: skip
         return run
-    run = _python_world(p, o, s, z0, ground, duration, dt, joystick, external_force,
-                        first_leg, bounds, max_stances)  # fmt: skip
+    holds = all(hasattr(ground, a) for a in ("project", "margin"))
+    table = GroundTable(np.zeros(0), np.array([float(z0)]), holds, np.zeros((0, STONE.size)))
+    run = _compiled_terrain(p, o, s, z0, ground, table, ground_twin(ground), duration, dt,
+                            joystick, external_force, first_leg, bounds, max_stances)  # fmt: skip
     run.engine = "python"
     run.engine_reason = (f"a {name} ground has no compiled table (runlab.bid.ground."
-                         "ground_table takes Flat, Steps, SteppingStones): the Python world "
-                         "loop")  # fmt: skip
+                         "ground_table takes Flat, Steps, SteppingStones): the world loop's "
+                         "own code run as Python, with the ground's methods "
+                         "(runlab.bid.world_loop.ground_twin)")  # fmt: skip
     return run
-
-
-def _python_world(p, o, s, z0, ground, duration, dt, joystick, external_force, first_leg,
-                  bounds, max_stances) -> WorldRun:  # fmt: skip
-    """The world on a ground with no compiled table: the Python loop around the compiled
-    planner, force law and RK4 (:class:`~runlab.bid.world_controller.WorldController`,
-    :class:`~runlab.bid.world_feet.SwingFeet`, :mod:`runlab.bid.world_contact`)."""
-    n = round(duration / dt)
-    t_grid = np.arange(n + 1) * dt
-    cmd = sample_joystick(joystick, t_grid)
-    nom, phi = integrate_joystick(cmd, dt, s[:2], 0.0)
-    fext = sample_force(external_force, t_grid)
-    ctrl = WorldController(p, o, ground, first_leg)
-    ctrl.belief = z0
-    for i in range(2):
-        ctrl.feet[i] = ctrl.liftoff[i] = ctrl.target[i] = (s[0], s[1], z0)
-    ctrl.t_liftoff[:] = ctrl.t_arrive[:] = 0.0
-    feet = None
-    if not o.paper_feet:
-        feet = SwingFeet(ground if o.known else None, o.swing_clearance, o.limits, dt)
-        for i in range(2):
-            feet.lift(i, 0.0)
-    obs = None if o.observer_tau == 0.0 else MomentumObserver(p.m, p.g, o.observer_tau, dt,
-                                                              o.observer_noise, o.noise_seed)
-    counts = {"early": 0, "late": 0, "force_capped": 0, "leg_overstretched": 0,
-              "swing_capped": 0, "swing_reach_held": 0, "foothold_held": 0}  # fmt: skip
-    run = _Run(ground, feet, counts)
-    rec = {k: [] for k in ("t", "pos", "vel", "phase", "leg", "feet", "targets", "fcmd",
-                           "fapp", "cmp", "fhat")}  # fmt: skip
-    apexes = np.zeros((int(duration / p.T_s) + 4, 4))  # one apex per flight at most
-    n_ap = 0
-    bnd = bounds.as_array()
-    impulse = np.zeros(3)
-    t0 = time.perf_counter()
-    for k in range(n + 1):
-        t = k * dt
-        if feet is not None:  # the feet moved over the last tick
-            feet.advance(t, s[:3])
-            ctrl.feet[:] = feet.pos
-        if obs is not None:
-            ctrl.f_hat = obs.update(s[3:], impulse)
-        status = ctrl.control(t, s, (nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1], phi[k],
-                                     cmd[k, 2]))  # fmt: skip
-        if status:
-            run.failure = fail(status, t, s)
-            break
-        if feet is None:
-            ctrl.swing(t)
-        elif not ctrl.stance:
-            for i in range(2):
-                feet.set_target(i, ctrl.target[i], ctrl.t_arrive[i])
-        ctrl.held_feedback = ctrl.feedback(ctrl.ts, s) if ctrl.stance else np.zeros(3)
-        fc = ctrl.leg_force(ctrl.ts) if ctrl.stance else np.zeros(3)
-        fa = np.zeros(3)
-        if ctrl.stance:
-            fa = np.array(limited_leg_force(fc[0], fc[1], fc[2], s[0], s[1], s[2], ctrl.foot,
-                                            p.projection, *_limits(o.limits))[:3])  # fmt: skip
-        _record(rec, t, s, ctrl, fc, fa, p)
-        run.failure = tick_failure(run, ctrl, o, t, s, fa, nom[k], bnd)
-        if run.failure is not None or k == n:
-            break
-        fe = fext[k]
-        impulse = np.zeros(3)
-        rem, tt = dt, t
-        while rem > 1e-14 and run.failure is None:
-            if not ctrl.stance:
-                tau, kind = flight_event(run, ctrl, o, s, tt, rem, fe, p)
-                if run.failure is not None:
-                    break
-                h = rem if tau < 0.0 else tau
-                n_ap = _record_apex(apexes, n_ap, tt, s, fe, p.m, p.g, h)
-                flight_advance(s, h, fe, p.m, p.g)
-                tt += h
-                rem -= h
-                if tau < 0.0:
-                    break
-                touchdown_event(run, ctrl, o, s, tt, kind)
-            else:
-                h = min(rem, p.T_s - ctrl.ts)
-                impulse += _stance_step(s, h, ctrl, fe, p, o.limits, counts)
-                tt += h
-                rem -= h
-                st = run.stances[-1]
-                st["max_leg_length"] = max(st["max_leg_length"],
-                                           float(np.linalg.norm(s[:3] - ctrl.foot)))
-                if ctrl.advance(tt, h):
-                    st["t_to"], st["to_state"] = tt, s.copy()
-                    if feet is not None:
-                        feet.lift(1 - ctrl.leg, tt)
-            if run.failure is not None:
-                break
-            if not np.all(np.isfinite(s)):
-                run.failure = fail(NON_FINITE, tt, s)
-            elif s[2] <= ground.height_at(s[0], s[1]):
-                run.failure = fail(COM_BELOW_GROUND, tt, s)
-        if run.failure is not None:
-            break
-        if max_stances is not None and ctrl.k >= max_stances:
-            break
-    wall = time.perf_counter() - t0
-    counts["foothold_held"] = ctrl.held
-    if feet is not None:
-        counts["swing_capped"], counts["swing_reach_held"] = feet.capped, feet.reach_held
-    return _result(p, o, dt, rec, run, apexes[:n_ap], wall, nom, phi, cmd, fext)
 
 
 def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, bounds,
@@ -514,10 +384,11 @@ def _observer_noise(o: WorldOptions, n: int) -> np.ndarray:
     return np.zeros((0, 3))
 
 
-def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, external_force,
-                      first_leg, bounds, max_stances) -> WorldRun:  # fmt: skip
-    """The world with swinging feet on a :class:`Flat` or :class:`Steps` ground (known or
-    not) and any leg limits: the compiled loop of :mod:`runlab.bid.world_loop`."""
+def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
+                      external_force, first_leg, bounds, max_stances) -> WorldRun:  # fmt: skip
+    """The world with swinging feet on ``ground`` (known or not) and any leg limits: the
+    loop of :mod:`runlab.bid.world_loop` (``loop``: compiled, on the ground's ``table``, or
+    its Python twin on a ground with none)."""
     n = round(duration / dt)
     t_grid = np.arange(n + 1) * dt
     cmd = sample_joystick(joystick, t_grid)
@@ -533,7 +404,7 @@ def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, extern
     wc[WC.floor] = p.z_floor
     wc[WC.belief] = z0
     ft = np.zeros((2, FT.size))
-    for i in range(2):  # both feet lift off at 0 from the origin (as SwingFeet's start)
+    for i in range(2):  # both feet lift off at 0 from the origin
         foot_lift(ft, i, 0.0)
     ahead = np.zeros((2, 2, AHEAD_MAX))
     past = np.zeros((2, 2, past_capacity(dt)))
@@ -548,7 +419,7 @@ def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, extern
     fail_state = np.zeros(6)
     detail = np.zeros(DETAIL.size)
     t0 = time.perf_counter()
-    kk, ns, ntd, na, status, t_fail, value = world_loop(
+    kk, ns, ntd, na, status, t_fail, value = loop(
         s, dt, n, nom, cmd, phi, fext, cs, wc, cp, p.projection, table.edges, table.heights,
         table.projectable, table.stones, o.known, o.swing_clearance, swing_lim, _limits(lim),
         ft, ahead, past,
@@ -574,8 +445,8 @@ def _compiled_terrain(p, o, s, z0, ground, table, duration, dt, joystick, extern
 
 
 def _loop_failure(status, t, state, value, detail, bounds, stones, k) -> Failure | None:
-    """The failure of a compiled world run, with the message the Python loop gives (``k``:
-    the stance a missed stone was planned onto)."""
+    """The failure of a world run from the loop's status and ``detail`` (``k``: the stance a
+    missed stone was planned onto)."""
     if not status:
         return None
     if status in PLAUSIBILITY_REASONS:
@@ -598,55 +469,3 @@ def _loop_failure(status, t, state, value, detail, bounds, stones, k) -> Failure
         text = (f" (the landing foot {i} at ({x:.4g}, {y:.4g}, {z:.4g}) m, into the face of "
                 f"a step {cm:.3g} cm above it)")
     return fail(status, t, state, text)
-
-
-def _record(rec, t, s, ctrl, fc, fa, p):
-    rec["t"].append(t)
-    rec["pos"].append(s[:3].copy())
-    rec["vel"].append(s[3:].copy())
-    rec["phase"].append(1 if ctrl.stance else 0)
-    rec["leg"].append(ctrl.leg)
-    rec["feet"].append(ctrl.feet.copy())
-    rec["targets"].append(ctrl.target[:, :2].copy())
-    rec["fcmd"].append(fc)
-    rec["fapp"].append(fa)
-    if ctrl.stance and fa[2] > 1e-9 * p.m * p.g:
-        hh = (s[2] - ctrl.floor) / fa[2]
-        rec["cmp"].append((s[0] - fa[0] * hh, s[1] - fa[1] * hh))
-    else:
-        rec["cmp"].append(tuple(ctrl.target[ctrl.leg, :2]))
-    rec["fhat"].append(ctrl.f_hat.copy())
-
-
-def _result(p, o, dt, rec, run, apexes, wall, nom, phi, cmd, fext):
-    kk = len(rec["t"])
-    arr = {k: np.array(v, dtype=float) for k, v in rec.items()}
-    full = [st for st in run.stances if "t_to" in st]
-
-    def col(key, w):
-        if not full:
-            return np.zeros((0, w))
-        return np.array([st[key] for st in full], dtype=float).reshape(len(full), w)
-
-    st = {"t_td": col("t_td", 1)[:, 0], "t_to": col("t_to", 1)[:, 0],
-          "leg": np.array([x["leg"] for x in full], dtype=np.int8),
-          "foot": col("foot", 3), "plan": col("plan", 17), "td_state": col("td_state", 6),
-          "to_state": col("to_state", 6), "target2": col("target2", 2),
-          "max_leg_length": col("max_leg_length", 1)[:, 0], "floor": col("floor", 1)[:, 0],
-          "kind": [x["kind"] for x in full]}  # fmt: skip
-    td = run.touchdowns
-    touchdowns = {"t": np.array([x[0] for x in td]), "leg": np.array([x[1] for x in td], int),
-                  "foot": np.array([x[2] for x in td]).reshape(len(td), 3),
-                  "kind": [x[3] for x in td]}  # fmt: skip
-    ap = apexes
-    return WorldRun(
-        params=p, dt=dt, t=arr["t"], pos=arr["pos"].reshape(kk, 3),
-        vel=arr["vel"].reshape(kk, 3), phase=arr["phase"].astype(np.int8),
-        leg=arr["leg"].astype(np.int8), feet=arr["feet"].reshape(kk, 2, 3),
-        foot_targets=arr["targets"].reshape(kk, 2, 2), force_cmd=arr["fcmd"].reshape(kk, 3),
-        force_leg=arr["fapp"].reshape(kk, 3), force_ext=fext[:kk], cmp=arr["cmp"].reshape(kk, 2),
-        ref_pos=nom[:kk], ref_heading=phi[:kk], joystick=cmd[:kk], stances=st,
-        apexes={"t": ap[:, 0].copy(), "pos": ap[:, 1:4].copy()}, failure=run.failure,
-        wall_time_s=wall, options=o, terrain=run.ground,
-        force_estimate=arr["fhat"].reshape(kk, 3), touchdowns=touchdowns, events=run.counts,
-    )  # fmt: skip

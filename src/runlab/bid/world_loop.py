@@ -1,11 +1,7 @@
-"""The compiled world loop: BID with swinging feet, contact with the real ground, known and
-unforeseen step terrain and the leg's limits (:func:`runlab.bid.world.simulate_world` with a
-:class:`~runlab.bid.terrain.Flat` or :class:`~runlab.bid.terrain.Steps` ground and no stepping
-stones).
-
-It is the Python world loop (``runlab.bid.world``, ``world_contact``) step for step on the
-compiled controller of :mod:`runlab.bid.world_plan`, the feet of :mod:`runlab.bid.world_swing`
-and the plant of :mod:`runlab.bid.plant`, so it gives the same numbers:
+"""The world loop: BID with swinging feet, contact with the real ground, known and
+unforeseen terrain, stepping stones and the leg's limits (:func:`runlab.bid.world.
+simulate_world` beyond the paper's feet), on the controller of :mod:`runlab.bid.world_plan`,
+the feet of :mod:`runlab.bid.world_swing` and the plant of :mod:`runlab.bid.plant`:
 
 - a tick moves the swing feet to it, samples the observer, re-plans in flight (the feet
   re-aim), records, and fails on a stubbed swing foot or an implausible tick;
@@ -14,6 +10,12 @@ and the plant of :mod:`runlab.bid.plant`, so it gives the same numbers:
   stub into a step's face); a foot still above the ground there falls on with the body (a
   late touchdown);
 - in stance one RK4 step of the leg force (the leg's limits included) per tick.
+
+It is compiled over a ground table of :mod:`runlab.bid.ground`. On a ground of another type
+(a user's: any object with ``height_at(x, y)`` and ``heights_at(xs, ys)``, and for a known
+map that holds footholds off its edges ``margin(x, y)`` and ``project(x, y, height,
+inset)``, as :class:`~runlab.bid.terrain.Steps`) :func:`ground_twin` runs the same code as
+Python, with the ground's methods in place of the table's kernels.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import math
 
 import numpy as np
 
-from runlab._jit import jit, jit_inline
+from runlab._jit import jit, jit_inline, python_twin
 from runlab.bid.controller import (
     CP_G,
     CP_M,
@@ -43,7 +45,13 @@ from runlab.bid.controller import (
     commanded_leg_force,
     controller_advance,
 )
-from runlab.bid.ground import ground_height, stone_under
+from runlab.bid.ground import (
+    ground_height,
+    ground_heights,
+    ground_margin,
+    ground_project,
+    stone_under,
+)
 from runlab.bid.observer import OB_F_HAT, observe_tick
 from runlab.bid.planner import PV_TARGET2
 from runlab.bid.plant import flight_advance, limited_leg_force, stance_rk4, touchdown_within
@@ -69,7 +77,8 @@ from runlab.bid.simulate import (
     ST_TO,
     _record_apex,
 )
-from runlab.bid.world_contact import (
+from runlab.bid.world_plan import WC, world_control, world_guard, world_touchdown
+from runlab.bid.world_status import (
     COM_BELOW_GROUND,
     CONTACT_TOL,
     MISSED_STONE,
@@ -77,7 +86,6 @@ from runlab.bid.world_contact import (
     RISER_DEPTH,
     STUBBED,
 )
-from runlab.bid.world_plan import WC, world_control, world_guard, world_touchdown
 from runlab.bid.world_stones import on_planned_stone, planned_stone
 from runlab.bid.world_swing import (
     FT,
@@ -109,7 +117,8 @@ DETAIL = layout("StubDetail", which=1, foot=1, pos=3, depth=1)
 
 @jit_inline
 def _ballistic(s, tau, fe, m, g):
-    """CoM position ``tau`` [s] into a flight step from ``s`` (``world_contact.ballistic``)."""
+    """CoM position ``tau`` [s] into a flight step from ``s`` (6,) under the external force
+    ``fe`` [N]."""
     ax = fe[0] / m - 0.0
     ay = fe[1] / m - 0.0
     az = fe[2] / m - g
@@ -129,7 +138,7 @@ def _gap(ft, ahead, past, leg, t, tau, s, fe, m, g, know, clearance, lim, dt, ed
 def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges,
                    heights, stones):  # fmt: skip
     """Earliest ``tau`` in ``(0, h]`` at which the landing foot meets the ground, and how
-    deep under it it is just after (``world_contact.first_contact``): ``(-1, 0)``: none."""
+    deep under it it is just after (a bisection): ``(-1, 0)``: none."""
     gp = _gap(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges, heights,
               stones)  # fmt: skip
     if gp >= -CONTACT_TOL:
@@ -398,3 +407,30 @@ def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges
             break
     return kk, ns, ntd, na, 0, math.nan, math.nan
 
+
+
+def ground_twin(ground):
+    """:func:`world_loop` as Python (:func:`runlab._jit.python_twin`: its own code and its
+    callees' on the way to the ground), with ``ground``'s methods in place of the ground
+    table's kernels: the loop on a ground that has no table. Called as :func:`world_loop`,
+    with an empty table (no edges, no stones, ``heights[0]`` the start's floor)."""
+    project = getattr(ground, "project", None)
+    many = getattr(ground, "heights_at", None)
+
+    def height(edges, heights, stones, x, y):
+        return float(ground.height_at(x, y))
+
+    def heights_(edges, heights, stones, x, y):
+        if many is None:
+            return float(ground.height_at(x, y))
+        return float(many(np.array([x]), np.array([y]))[0])
+
+    def margin(edges, x, y):
+        return float(ground.margin(x, y))
+
+    def proj(edges, heights, x, y, height, inset):
+        gx, gy = project(x, y, height, inset)
+        return float(gx), float(gy)
+
+    return python_twin(world_loop, {ground_height: height, ground_heights: heights_,
+                                    ground_margin: margin, ground_project: proj})  # fmt: skip

@@ -1,9 +1,9 @@
 """Compiled BID controller of the world loop beyond the flat floor: per-stance floors, the
 foothold held on its known floor, and stances planned around the foot where it landed.
 
-The kernels are :class:`runlab.bid.world_controller.WorldController`'s decisions (without
-stepping stones) on the controller state ``cs`` of :mod:`runlab.bid.controller` plus the
-world's part ``wc`` (layout :data:`WC`), around the compiled planner
+The kernels are the BID controller's decisions beyond the flat floor, taken at its control
+ticks and at touchdown, on the controller state ``cs`` of :mod:`runlab.bid.controller` plus
+the world's part ``wc`` (layout :data:`WC`), around the compiled planner
 (:func:`runlab.bid.planner.preview_general`: the floors ``Floors``, the known force
 ``f_hat`` as an acceleration, explicit CoM targets at TD2 and TD3). The map the controller
 knows is a :mod:`runlab.bid.ground` table; on unforeseen ground (``know`` False) it believes
@@ -57,9 +57,11 @@ from runlab.bid.planner import (
     preview_general,
     retarget,
 )
-from runlab.bid.world_controller import FLOOR_INSET
 from runlab.bid.world_stones import planned_stone, stone_targets
 from runlab.layout import layout
+
+#: How far from a known floor's edges [m] a coming foot target is held.
+FLOOR_INSET = 0.02
 
 #: The world's controller state: the floors of both foot targets, the floor under the
 #: stance, the believed ground (unforeseen terrain), the held floor of the coming landing
@@ -70,7 +72,7 @@ WC = layout("WorldControl", target_z=2, floor=1, belief=1, next_floor=1, has_nex
 
 @jit_inline
 def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
-    """One preview from ``s`` on the floors ``z1, z2, z3`` (``WorldController._run``): the
+    """One preview from ``s`` on the floors ``z1, z2, z3`` (from the last control tick): the
     joystick extrapolated from the last tick at its held input."""
     m = cp[CP_M]
     ax = cs[CS_FHAT] / m
@@ -101,11 +103,10 @@ def _retarget(cs, cp, z1, z2, tx2, ty2, tx3, ty3):
 
 @jit
 def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
-    """Preview on the floors ``z1, z2, z3``; then re-targeted (``WorldController.plan_from``:
-    the feet are affine in the CoM targets at TD2 and TD3, so two extra plans give the exact
-    slopes): with ``held`` so that stance 1's mean CMP is at ``(f1x, f1y)`` [m]; on a course
-    (``stones`` not empty) onto the stones of stances ``k`` on
-    (:func:`runlab.bid.world_stones.stone_targets`)."""
+    """Preview on the floors ``z1, z2, z3``; then re-targeted (the feet are affine in the
+    CoM targets at TD2 and TD3, so two extra plans give the exact slopes): with ``held`` so
+    that stance 1's mean CMP is at ``(f1x, f1y)`` [m]; on a course (``stones`` not empty)
+    onto the stones of stances ``k`` on (:func:`runlab.bid.world_stones.stone_targets`)."""
     status = _run(cs, cp, s, t, at_td, z1, z2, z3, False, 0.0, 0.0, 0.0, 0.0)
     onto = stones.shape[0] > 0
     if status or not (held or onto):
@@ -175,8 +176,8 @@ def world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones):
     """A control tick at ``t`` [s]: in flight re-plan on the floors of the known map (looked
     up at the previewed feet, iterated to a fixed point, at most four plans) and hold the
     coming foot target on its floor, ``FLOOR_INSET`` from its edges; on a course re-plan
-    onto the stones, the foot target after next on its stone (``WorldController.preview``
-    and ``control``); in stance sample the stance feedback. Returns the status."""
+    onto the stones, the foot target after next on its stone; in stance sample the stance
+    feedback. Returns the status."""
     leg = int(cs[CS_LEG])
     if cs[CS_PHASE] == STANCE:
         pv = cs[CS_PLAN : CS_PLAN + 17]
@@ -211,12 +212,13 @@ def world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones):
     if status == 0 and know and projectable:
         fx, fy = cs[CS_PV + PV_FOOT1], cs[CS_PV + PV_FOOT1 + 1]
         if not (abs(ground_height(edges, heights, stones, fx, fy) - z1) <= 1e-12
-                and ground_margin(edges, fx) >= FLOOR_INSET):  # fmt: skip
-            gx = ground_project(edges, heights, fx, z1, FLOOR_INSET)
+                and ground_margin(edges, fx, fy) >= FLOOR_INSET):  # fmt: skip
+            gx, gy = ground_project(edges, heights, fx, fy, z1, FLOOR_INSET)
             # numpy.allclose(g, f, atol=0): the held point differs from the foot target
-            if not (abs(gx - fx) <= 0.0 + 1e-05 * abs(fx)):
+            if not (abs(gx - fx) <= 0.0 + 1e-05 * abs(fx)
+                    and abs(gy - fy) <= 0.0 + 1e-05 * abs(fy)):  # fmt: skip
                 wc[WC.held] += 1.0
-                status = plan_from(cs, cp, s, t, False, z1, z2, z3, True, gx, fy, stones, 0)
+                status = plan_from(cs, cp, s, t, False, z1, z2, z3, True, gx, gy, stones, 0)
     if status:
         return status
     _set_targets(cs, t)
@@ -238,7 +240,7 @@ def world_guard(cs, wc, cp, s):
 def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, edges, heights, stones):
     """Start stance at ``t`` [s] on ``floor`` [m] with the foot where it landed, ``(fx, fy)``
     [m]: the stance is planned around it (on a course, stance 2's foot target on the next
-    stone as well; ``WorldController.touchdown``). Returns the planner's status."""
+    stone as well). Returns the planner's status."""
     if not know:
         wc[WC.belief] = floor
         z2 = z3 = floor

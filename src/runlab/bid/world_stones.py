@@ -6,7 +6,7 @@ stance ``k`` goes onto stone ``k`` and, past the course's end, onto the virtual 
 continue it (:meth:`runlab.bid.terrain.SteppingStones.planned`). The feet are affine in the
 CoM targets at TD2 and TD3, so the base preview and two shifted ones (one metre on the TD2
 target, one on the TD3 target) give the exact slopes, and :func:`stone_targets` solves for
-the targets (``WorldController.plan_from`` with ``stones``).
+the targets (:func:`runlab.bid.world_plan.plan_from` with ``stones``).
 """
 
 from __future__ import annotations

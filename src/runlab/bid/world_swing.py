@@ -1,5 +1,30 @@
-"""Compiled swing feet of the world loop: :class:`runlab.bid.world_feet.SwingFeet` on flat
-arrays, operation for operation (so the same numbers).
+"""The swing feet of the world loop (:mod:`runlab.bid.world_loop`) beyond the paper: feet
+that get to their footholds by swinging, clear the ground they know of and meet the ground
+they do not.
+
+The paper's feet are massless points placed at the plan's mean CMP at touchdown
+(:mod:`runlab.bid.swing`); the world loop keeps them so on the paper's flat floor, where it
+reproduces :func:`runlab.bid.simulate`. On any other ground, or with leg limits, a foot is a
+point that moves continuously:
+
+- **Re-planned swing.** Each foot carries a quintic (:func:`runlab.bid.swing.min_jerk`) from
+  its position, velocity and acceleration to rest at its target at the previewed touchdown
+  time; when the controller moves the target the foot re-plans from where it is. With a
+  fixed target this is the paper's smoothstep. Its height is the quintic between the
+  lift-off and the target floors plus the paper's bump (:func:`runlab.bid.swing.swing_bump`,
+  ``clearance`` at mid-swing).
+- **Clearance over a known map.** Where the ground along the path (sampled ahead, and kept
+  behind) rises above that profile, the foot goes over it: its height is at least
+  ``max_j (g_j + min(margin, bump_j) - v |t - t_j|)`` over the samples ``j`` at times
+  ``t_j`` with ground ``g_j``: ``CLEARANCE_MARGIN`` over the ground, rising to it and
+  coming down from it at ``CLEARANCE_SPEED``. On flat ground this never exceeds the
+  paper's bump (its slope is far below the speed), so it changes nothing there.
+- **Leg limits.** A swing foot stays within ``LegLimits.max_length`` of the CoM (the leg
+  holds it) and moves at most ``LegLimits.max_swing_speed``; a foot held back re-plans
+  from where it is. Each held tick is counted.
+
+The world loop asks :func:`foot_at` where a foot is inside a tick (contact with the
+ground, touchdown), and :func:`feet_advance` moves every swinging foot to the next tick.
 
 A foot's state is a row of ``ft`` (layout :data:`FT`); the path samples ahead of a foot
 (``ahead``: (2, 2, AHEAD_MAX), times and clearance heights) and the ground it passed
@@ -15,8 +40,20 @@ import math
 from runlab._jit import jit, jit_inline
 from runlab.bid.ground import ground_height, ground_heights
 from runlab.bid.swing import min_jerk, swing_bump, swing_phase
-from runlab.bid.world_feet import _BEHIND, _RESAMPLE, _SAMPLE_DT, CLEARANCE_MARGIN, CLEARANCE_SPEED
 from runlab.layout import layout
+
+#: Least height [m] of a swing foot over ground it knows of, away from its own footholds.
+CLEARANCE_MARGIN = 0.03
+#: Vertical speed [m/s] at which a swing foot rises to, and comes down from, that clearance.
+CLEARANCE_SPEED = 3.0
+#: Spacing [s] of the samples of the path ahead (between two, the clearance can sag by
+#: at most half of it times ``CLEARANCE_SPEED``: 7.5 mm), and how long [s] passed ground
+#: counts.
+_SAMPLE_DT = 0.005
+_BEHIND = 0.25
+#: The path ahead is sampled again when the target moved more than this [m] or its time
+#: more than this [s] since it was last sampled (well inside the margin).
+_RESAMPLE = (1e-3, 2e-3)
 
 #: Per foot: position; quintic state (pos, vel, acc rows of x, y, floor line); its time; the
 #: target and arrival; the lift-off time (the phase); flags; the attached offset; the
@@ -25,7 +62,7 @@ from runlab.layout import layout
 FT = layout("SwingFoot", pos=3, q=9, t_state=1, target=3, t_arrive=1, t_lift=1, swinging=1,
             attached=1, offset=3, sampled=1, s_target=3, s_arrive=1, n_ahead=1, past_head=1,
             past_n=1, h_ahead=1, h_past=1)  # fmt: skip
-#: Most samples of the path ahead (as :meth:`SwingFeet._ahead`).
+#: Most samples of the path ahead.
 AHEAD_MAX = 1000
 
 
@@ -36,7 +73,7 @@ def past_capacity(dt: float) -> int:
 
 @jit_inline
 def foot_rest(ft, i, x, y, z, t):
-    """Foot ``i`` rests at ``(x, y, z)`` [m] from ``t`` [s] (:meth:`SwingFeet.rest`)."""
+    """Foot ``i`` rests at ``(x, y, z)`` [m] from ``t`` [s]."""
     f = ft[i]
     f[FT.pos] = x
     f[FT.pos + 1] = y
@@ -97,7 +134,7 @@ def _quintic(f, t, min_time, j):
 
 @jit_inline
 def _margin(f, tj, clearance):
-    """Clearance sample height over the ground at ``tj`` [s] (:meth:`SwingFeet._margin`)."""
+    """Clearance sample height over the ground at ``tj`` [s]."""
     tau = min(max((tj - f[FT.t_lift]) / max(f[FT.t_arrive] - f[FT.t_lift], 1e-9), 0.0), 1.0)
     bump = 16.0 * clearance * (tau * tau) * ((1.0 - tau) * (1.0 - tau))
     return min(CLEARANCE_MARGIN, bump)
@@ -105,7 +142,7 @@ def _margin(f, tj, clearance):
 
 @jit
 def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
-    """Sample the path ahead of foot ``i`` (:meth:`SwingFeet._ahead`)."""
+    """Sample the path ahead of foot ``i``."""
     f = ft[i]
     t0 = f[FT.t_state]
     t1 = f[FT.t_arrive]
@@ -127,7 +164,7 @@ def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
 @jit
 def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, stones,
                     clearance, min_time):  # fmt: skip
-    """Aim foot ``i`` at ``(tx, ty, tz)`` [m] at ``t_arrive`` [s] (:meth:`SwingFeet.set_target`)."""
+    """Aim foot ``i`` at ``(tx, ty, tz)`` [m] at ``t_arrive`` [s]."""
     f = ft[i]
     tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], f[FT.t_state])
     swinging = f[FT.swinging] != 0.0
@@ -193,7 +230,7 @@ def _over_envelope(f, ahead, past, i, t, rz):
 @jit
 def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
     """Where foot ``i`` is at ``t`` [s] with the CoM at ``(cx, cy, cz)``: ``(x, y, z,
-    speed_held, reach_held)`` (:meth:`SwingFeet.at`)."""
+    speed_held, reach_held)``."""
     f = ft[i]
     if f[FT.swinging] == 0.0:
         return f[FT.pos], f[FT.pos + 1], f[FT.pos + 2], False, False
@@ -237,7 +274,7 @@ def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
 @jit
 def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, stones, clearance,
                  lim, min_time, counts, n_capped, n_reach):  # fmt: skip
-    """Move every swinging foot to the tick ``t`` [s] (:meth:`SwingFeet.advance`); the held
+    """Move every swinging foot to the tick ``t`` [s]; the held
     ticks are counted in ``counts[n_capped]``, ``counts[n_reach]``."""
     for i in range(2):
         f = ft[i]

@@ -5,7 +5,7 @@ stance before the platform plans its flight's apex ``dz_apex`` above the platfor
 touchdown ``dz_TD`` above it; the last stance on it plans the apex above the platform and a
 landing on the floor below. ``apex_error_m`` is the largest apex height error over the
 flights onto, along and off the platform. The swing feet clear the platform's edges (the map
-is known, :mod:`runlab.bid.world_feet`). The baseline is plain BID, which believes the floor
+is known, :mod:`runlab.bid.world_swing`). The baseline is plain BID, which believes the floor
 is flat: it meets the platform as an unforeseen step, and its swing foot (0.1 m at
 mid-swing) stubs the platform's face.
 """
