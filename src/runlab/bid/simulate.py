@@ -135,6 +135,37 @@ class WorldInputs(NamedTuple):
     record_aim: bool
 
 
+class Series(NamedTuple):
+    """The run's inputs at the ticks: the joystick's nominal CoM (N + 1, 2) [m], its input
+    (N + 1, 3) [m/s, m/s, rad/s], the heading (N + 1,) [rad] and the external force
+    (N + 1, 3) [N]."""
+
+    nom: np.ndarray
+    cmd: np.ndarray
+    phi: np.ndarray
+    fext: np.ndarray
+
+
+class PlantParams(NamedTuple):
+    """The point-mass plant: mass [kg], gravity [m/s^2], the floor [m] and Eq. (28)'s force
+    projection (bool)."""
+
+    m: float
+    g: float
+    z_floor: float
+    projection: bool
+
+
+class LoopRecords(NamedTuple):
+    """Where :func:`_loop` records: ticks ``rec`` (``R_*``), stances ``st`` (``ST_*``),
+    apexes ``ap`` (t, x, y, z) and the limit events ``counts`` (``N_*``)."""
+
+    rec: np.ndarray
+    st: np.ndarray
+    ap: np.ndarray
+    counts: np.ndarray
+
+
 def paper_inputs() -> WorldInputs:
     """The inputs of the paper's BID: no observer, no limits, no stop."""
     return WorldInputs(np.zeros(OB_SIZE), 0.0, np.zeros((0, 3)), NO_LIMITS, 0, False)
@@ -224,16 +255,20 @@ def _copy_stance(cs, plan, foot):
 
 
 @jit
-def _loop(s, dt, nsteps, nom, cmd, phi, fext, cs, cp, m, g, z_floor, projection, rec, st, ap,
-          bounds, world, counts):  # fmt: skip
-    """Run controller and plant over ``nsteps`` ticks, recording into ``rec``, ``st``, ``ap``
-    (and the limit events into ``counts``), with the inputs beyond the paper ``world``
-    (:class:`WorldInputs`).
+def _loop(s, dt, nsteps, series, cs, cp, plant, out, bounds, world):
+    """Run controller and plant over ``nsteps`` ticks from the CoM state ``s`` (6,) at
+    ``dt`` [s]: the inputs ``series`` (:class:`Series`), the controller's state ``cs`` and
+    parameters ``cp``, the plant (:class:`PlantParams`), recording into ``out``
+    (:class:`LoopRecords`), with the plausibility ``bounds`` and the inputs beyond the paper
+    ``world`` (:class:`WorldInputs`).
 
     Returns ``(k, stances, apexes, status, t_fail, value)``: ``k`` the last tick (one past it
     when the plant failed inside it or a recorded tick was implausible), the counts of
     recorded stances and apexes, and the offending value of a plausibility failure.
     """
+    nom, cmd, phi, fext = series
+    m, g, z_floor, projection = plant
+    rec, st, ap, counts = out
     work = np.zeros((5, 6))
     f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
     # The stance plan and foot, copied from cs at each touchdown (they change only there):
@@ -532,9 +567,10 @@ def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, 
     counts = np.zeros(N_SIZE, np.int64)
     ctrl.start(0.0, s)
     t0 = time.perf_counter()
-    k, ns, na, status, t_fail, bad = _loop(s, dt, n, nom, cmd, phi, fext, ctrl.cs, ctrl.cp, p.m,
-                                           p.g, p.z_floor, p.projection, rec, st, ap,
-                                           bounds.as_array(), world, counts)  # fmt: skip
+    k, ns, na, status, t_fail, bad = _loop(
+        s, dt, n, Series(nom, cmd, phi, fext), ctrl.cs, ctrl.cp,
+        PlantParams(float(p.m), float(p.g), float(p.z_floor), bool(p.projection)),
+        LoopRecords(rec, st, ap, counts), bounds.as_array(), world)  # fmt: skip
     wall = time.perf_counter() - t0
     kk = k + 1 if status == 0 else k  # samples recorded
     return LoopOutput(t, nom, phi, cmd, fext, rec[:kk], st, ns, ctrl.phase == STANCE, ap[:na],

@@ -85,6 +85,7 @@ from runlab.bid.simulate import (
     ST_T_TO,
     BIDRun,
     LoopOutput,
+    Series,
     WorldInputs,
     loop_series,
     run_loop,
@@ -101,6 +102,11 @@ from runlab.bid.world_loop import (
     ST_KIND,
     TD,
     WST_SIZE,
+    Control,
+    Leg,
+    Observer,
+    Records,
+    Swing,
     ground_twin,
     world_loop,
 )
@@ -420,11 +426,12 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     detail = np.zeros(DETAIL.size)
     t0 = time.perf_counter()
     kk, ns, ntd, na, status, t_fail, value = loop(
-        s, dt, n, nom, cmd, phi, fext, cs, wc, cp, p.projection, table.edges, table.heights,
-        table.projectable, table.stones, o.known, o.swing_clearance, swing_lim, _limits(lim),
-        ft, ahead, past,
-        np.zeros(OB_SIZE), o.observer_tau, _observer_noise(o, n), bounds.as_array(),
-        max_stances or 0, rec, st, tds, ap, counts, fail_state, detail)  # fmt: skip
+        s, dt, n, Series(nom, cmd, phi, fext), Control(cs, wc, cp),
+        Leg(bool(p.projection), _limits(lim)), table,
+        Swing(bool(o.known), float(o.swing_clearance), swing_lim, ft, ahead, past),
+        Observer(np.zeros(OB_SIZE), float(o.observer_tau), _observer_noise(o, n)),
+        bounds.as_array(), max_stances or 0,
+        Records(rec, st, tds, ap, counts, fail_state, detail))  # fmt: skip
     wall = time.perf_counter() - t0
     nc = ns - int(ns > 0 and st[ns - 1, ST_T_TO] == 0.0)  # the last stance took off or not
     out = LoopOutput(t_grid, nom, phi, cmd, fext, rec[:kk], st, nc, False, ap[:na], counts,

@@ -21,6 +21,7 @@ Python, with the ground's methods in place of the table's kernels.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -157,15 +158,77 @@ def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim
     return hi, -gp
 
 
+class Control(NamedTuple):
+    """The controller's state ``cs`` and parameters ``cp`` (:mod:`runlab.bid.controller`),
+    the world's part of its state ``wc`` (:data:`~runlab.bid.world_plan.WC`)."""
+
+    cs: np.ndarray
+    wc: np.ndarray
+    cp: np.ndarray
+
+
+class Swing(NamedTuple):
+    """The swing feet (:mod:`runlab.bid.world_swing`): whether they know the ground, their
+    clearance [m], ``lim`` (longest leg [m], top speed [m/s]), the feet ``ft``, the path
+    ahead and the ground behind."""
+
+    know: bool
+    clearance: float
+    lim: tuple
+    ft: np.ndarray
+    ahead: np.ndarray
+    past: np.ndarray
+
+
+class Leg(NamedTuple):
+    """The leg: Eq. (28)'s force projection (bool) and its limits ``(max_length,
+    max_force)`` [m, N] (``inf``: none)."""
+
+    projection: bool
+    limits: tuple
+
+
+class Observer(NamedTuple):
+    """The disturbance observer's state (``runlab.bid.observer.OB``), its time constant
+    [s] (0: none) and the noise on its samples (N + 1, 3) [m/s] ((0, 3): exact)."""
+
+    state: np.ndarray
+    tau: float
+    noise: np.ndarray
+
+
+class Records(NamedTuple):
+    """Where the loop records: ticks ``rec`` (``R_*``), stances ``st`` (``ST_*`` and
+    ``ST_FLOOR``, ``ST_KIND``), touchdowns ``tds`` (:data:`TD`), apexes ``ap``, event counts
+    (:data:`EV`), and the state and :data:`DETAIL` of a failure."""
+
+    rec: np.ndarray
+    st: np.ndarray
+    tds: np.ndarray
+    ap: np.ndarray
+    counts: np.ndarray
+    fail_state: np.ndarray
+    detail: np.ndarray
+
+
 @jit
-def world_loop(s, dt, nsteps, nom, cmd, phi, fext, cs, wc, cp, projection, edges, heights,
-               projectable, stones, know, clearance, lim, limits, ft, ahead, past, ob,
-               tau_ob, noise, bounds, max_stances, rec, st, tds, ap, counts, fail_state,
-               detail):  # fmt: skip
-    """Run the world over ``nsteps`` ticks, recording into ``rec`` (``R_*``), ``st``
-    (``ST_*`` and ``ST_FLOOR``, ``ST_KIND``), ``tds`` (:data:`TD`), ``ap`` and ``counts``
-    (:data:`EV`). Returns ``(recorded ticks, stances, touchdowns, apexes, status, t_fail,
-    value)``; ``fail_state`` and ``detail`` (:data:`DETAIL`) describe a failure."""
+def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observer, bounds,
+               max_stances, out):  # fmt: skip
+    """Run the world over ``nsteps`` ticks from the CoM state ``s`` (6,) at ``dt`` [s]:
+    ``series`` (:class:`Series`), ``control`` (:class:`Control`), ``leg_model`` (:class:`Leg`),
+    ``ground`` (a :class:`~runlab.bid.ground.GroundTable`), ``swing`` (:class:`Swing`),
+    ``observer`` (:class:`Observer`), the plausibility ``bounds``, a stop after
+    ``max_stances`` (0: none), recording into ``out`` (:class:`Records`).
+
+    Returns ``(recorded ticks, stances, touchdowns, apexes, status, t_fail, value)``;
+    ``out.fail_state`` and ``out.detail`` describe a failure."""
+    nom, cmd, phi, fext = series
+    cs, wc, cp = control
+    projection, limits = leg_model
+    edges, heights, projectable, stones = ground
+    know, clearance, lim, ft, ahead, past = swing
+    ob, tau_ob, noise = observer
+    rec, st, tds, ap, counts, fail_state, detail = out
     m = cp[CP_M]
     g = cp[CP_G]
     work = np.zeros((5, 6))
