@@ -4,15 +4,18 @@ numba compiles a kernel on its first call and caches it next to the sources; the
 biped run of a fresh install spends most of its time there (about 40 s on a 2-core
 machine). :func:`warm` runs one tiny case of each compiled path: the SLIP map and
 dead-beat, the TSLIP-VPPC map and dead-beat, the biped's compiled loop under both
-controllers and the controller's own compiled law, and a BID run. ``make`` calls it
-(``runlab warmup``) right after installing, so ``make run`` and ``make test`` share the
-cache.
+controllers and the controller's own compiled law, a BID run, the BID controller called
+from Python (a user's loop), and the world loop with swinging feet on steps and stones.
+``make`` calls it (``runlab warmup``) right after installing, so ``make run`` and ``make
+test`` share the cache.
 """
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
+
+import numpy as np
 
 
 def _slip() -> None:
@@ -54,11 +57,40 @@ def _bid() -> None:
     simulate(BIDParams(), duration=0.6, joystick=constant(1.0))
 
 
+def _bid_controller() -> None:
+    from runlab.bid import BIDController, BIDParams
+
+    p = BIDParams()
+    ctrl = BIDController(p, dt=1e-3)
+    ctrl.start(0.0, (0.0, 0.0, 1.2), (0.0, 0.0, 0.0))
+    ctrl.control(0.0, (0.0, 0.0, 1.2), (0.0, 0.0, 0.0), ctrl.mode)
+    s = np.array([0.0, 0.0, 1.2, 0.0, 0.0, -1.0])
+    s[2] = ctrl.touchdown_height(s)
+    ctrl.notify("touchdown", 0.2, s[:3], s[3:], ctrl.leg)
+    ctrl.leg_force(0.0)
+    ctrl.advance(0.201, 1e-3)
+
+
+def _bid_world() -> None:
+    from runlab.bid import BIDParams
+    from runlab.bid.steering import constant
+    from runlab.bid.terrain import Steps, course
+    from runlab.bid.world import LegLimits, WorldOptions, simulate_world
+
+    p = BIDParams()
+    for o in (WorldOptions(terrain=Steps((0.5,), (0.0, 0.05)), limits=LegLimits(),
+                           observer_tau=0.2, observer_noise=0.01),
+              WorldOptions(stones=course())):  # fmt: skip
+        simulate_world(p, 0.6, 1e-3, constant(1.0), vel0=(1.0, 0.0, 0.0), options=o)
+
+
 STEPS: tuple[tuple[str, Callable[[], None]], ...] = (
     ("SLIP map and dead-beat", _slip),
     ("TSLIP-VPPC map and dead-beat", _tslip),
     ("biped compiled loop, both controllers", _biped),
     ("BID closed loop", _bid),
+    ("BID controller from Python", _bid_controller),
+    ("BID world loop (steps, stones)", _bid_world),
 )
 
 
