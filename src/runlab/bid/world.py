@@ -106,7 +106,6 @@ from runlab.bid.world_loop import (
     Leg,
     Observer,
     Records,
-    Swing,
     ground_twin,
     world_loop,
 )
@@ -119,7 +118,7 @@ from runlab.bid.world_status import (
     STUBBED,
     fail,
 )
-from runlab.bid.world_swing import AHEAD_MAX, FT, foot_lift, past_capacity
+from runlab.bid.world_swing import AHEAD_MAX, FT, Swing, foot_lift, past_capacity
 from runlab.errors import InvalidParameter
 from runlab.hybrid.failure import Failure
 from runlab.parameters import int_param, param, real, tuple_param, validate, vector

@@ -128,28 +128,25 @@ def _ballistic(s, tau, fe, m, g):
 
 
 @jit
-def _gap(ft, ahead, past, leg, t, tau, s, fe, m, g, know, clearance, lim, dt, edges, heights,
-         stones):  # fmt: skip
+def _gap(sw, ground, leg, t, tau, s, fe, m, g, dt):
+    """Height [m] of the landing foot over the ground ``tau`` [s] into a flight step."""
     cx, cy, cz = _ballistic(s, tau, fe, m, g)
-    x, y, z, _, _ = foot_at(ft, ahead, past, leg, t + tau, cx, cy, cz, know, clearance, lim, dt)
-    return z - ground_height(edges, heights, stones, x, y)
+    x, y, z, _, _ = foot_at(sw, leg, t + tau, cx, cy, cz, dt)
+    return z - ground_height(ground.edges, ground.heights, ground.stones, x, y)
 
 
 @jit
-def _first_contact(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges,
-                   heights, stones):  # fmt: skip
+def _first_contact(sw, ground, leg, t, h, s, fe, m, g, dt):
     """Earliest ``tau`` in ``(0, h]`` at which the landing foot meets the ground, and how
     deep under it it is just after (a bisection): ``(-1, 0)``: none."""
-    gp = _gap(ft, ahead, past, leg, t, h, s, fe, m, g, know, clearance, lim, dt, edges, heights,
-              stones)  # fmt: skip
+    gp = _gap(sw, ground, leg, t, h, s, fe, m, g, dt)
     if gp >= -CONTACT_TOL:
         return -1.0, 0.0
     lo = 0.0
     hi = h
     for _ in range(48):
         mid = 0.5 * (lo + hi)
-        gm = _gap(ft, ahead, past, leg, t, mid, s, fe, m, g, know, clearance, lim, dt, edges,
-                  heights, stones)  # fmt: skip
+        gm = _gap(sw, ground, leg, t, mid, s, fe, m, g, dt)
         if gm >= -CONTACT_TOL:
             lo = mid
         else:
@@ -165,19 +162,6 @@ class Control(NamedTuple):
     cs: np.ndarray
     wc: np.ndarray
     cp: np.ndarray
-
-
-class Swing(NamedTuple):
-    """The swing feet (:mod:`runlab.bid.world_swing`): whether they know the ground, their
-    clearance [m], ``lim`` (longest leg [m], top speed [m/s]), the feet ``ft``, the path
-    ahead and the ground behind."""
-
-    know: bool
-    clearance: float
-    lim: tuple
-    ft: np.ndarray
-    ahead: np.ndarray
-    past: np.ndarray
 
 
 class Leg(NamedTuple):
@@ -225,8 +209,8 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
     nom, cmd, phi, fext = series
     cs, wc, cp = control
     projection, limits = leg_model
-    edges, heights, projectable, stones = ground
-    know, clearance, lim, ft, ahead, past = swing
+    edges, heights, _, stones = ground
+    know, ft = swing.know, swing.ft
     ob, tau_ob, noise = observer
     rec, st, tds, ap, counts, fail_state, detail = out
     m = cp[CP_M]
@@ -240,8 +224,8 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
     kk = 0
     for k in range(nsteps + 1):
         t = k * dt
-        feet_advance(ft, ahead, past, t, s[0], s[1], s[2], know, edges, heights, stones,
-                     clearance, lim, dt, counts, EV.swing_capped, EV.swing_reach_held)  # fmt: skip
+        feet_advance(swing, ground, t, s[0], s[1], s[2], dt, counts, EV.swing_capped,
+                     EV.swing_reach_held)  # fmt: skip
         for i in range(2):
             for j in range(3):
                 cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
@@ -256,7 +240,7 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
         cs[CS_TICK + 4] = cmd[k, 1]
         cs[CS_TICK + 5] = phi[k]
         cs[CS_TICK + 6] = cmd[k, 2]
-        status = world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones)
+        status = world_control(cs, wc, cp, t, s, know, ground)
         if status != 0:
             fail_state[:] = s
             return kk, ns, ntd, na, status, t, math.nan
@@ -264,9 +248,9 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
         leg = int(cs[CS_LEG])
         if not stance:
             for i in range(2):
-                foot_set_target(ft, ahead, i, cs[CS_TARGET + 2 * i], cs[CS_TARGET + 2 * i + 1],
-                                wc[WC.target_z + i], cs[CS_T_ARRIVE + i], know, edges, heights,
-                                stones, clearance, dt)  # fmt: skip
+                foot_set_target(swing, ground, i, cs[CS_TARGET + 2 * i],
+                                cs[CS_TARGET + 2 * i + 1], wc[WC.target_z + i],
+                                cs[CS_T_ARRIVE + i], dt)  # fmt: skip
         plan = cs[CS_PLAN : CS_PLAN + 17]
         pz, px, py = plan[0:5], plan[5:11], plan[11:17]
         fh = cs[CS_FHAT : CS_FHAT + 3]
@@ -344,17 +328,16 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
                     kind = KIND.late
                 else:
                     tau = touchdown_within(s[2], s[5], az, world_guard(cs, wc, cp, s), rem)
-                    tc, depth = _first_contact(ft, ahead, past, leg, tt, rem if tau < 0.0 else tau,
-                                               s, fe, m, g, know, clearance, lim, dt, edges,
-                                               heights, stones)  # fmt: skip
+                    tc, depth = _first_contact(swing, ground, leg, tt,
+                                               rem if tau < 0.0 else tau, s, fe, m, g,
+                                               dt)  # fmt: skip
                     if not (tc < 0.0 or (tau >= 0.0 and tc >= tau - 1e-9)):
                         if depth <= RISER_DEPTH:  # down onto higher ground: stance there
                             tau = tc
                             kind = KIND.early
                         else:  # into the face of a step
                             cx, cy, cz = _ballistic(s, tc, fe, m, g)
-                            x, y, z, _, _ = foot_at(ft, ahead, past, leg, tt + tc, cx, cy, cz,
-                                                    know, clearance, lim, dt)  # fmt: skip
+                            x, y, z, _, _ = foot_at(swing, leg, tt + tc, cx, cy, cz, dt)
                             fail_state[:] = s
                             detail[DETAIL.which] = 2.0
                             detail[DETAIL.foot] = leg
@@ -371,8 +354,7 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
                 if tau < 0.0:
                     break
                 # the landing foot: a touchdown where it is, or on down with the body
-                x, y, z, _, _ = foot_at(ft, ahead, past, leg, tt, s[0], s[1], s[2], know,
-                                        clearance, lim, dt)  # fmt: skip
+                x, y, z, _, _ = foot_at(swing, leg, tt, s[0], s[1], s[2], dt)
                 gz = ground_height(edges, heights, stones, x, y)
                 course = stones.shape[0] > 0
                 over_pit = course and gz <= heights[0]
@@ -407,16 +389,14 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
                     elif kind == KIND.late:
                         counts[EV.late] += 1
                     foot_plant(ft, leg, x, y, gz)
-                    status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, edges, heights,
-                                             stones)  # fmt: skip
+                    status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, ground)
                     if status != 0:
                         fail_state[:] = s
                         return kk, ns, ntd, na, status, tt, math.nan
                     other = 1 - leg
-                    foot_set_target(ft, ahead, other, cs[CS_TARGET + 2 * other],
+                    foot_set_target(swing, ground, other, cs[CS_TARGET + 2 * other],
                                     cs[CS_TARGET + 2 * other + 1], wc[WC.target_z + other],
-                                    cs[CS_T_ARRIVE + other], know, edges, heights, stones,
-                                    clearance, dt)  # fmt: skip
+                                    cs[CS_T_ARRIVE + other], dt)  # fmt: skip
                     r = st[ns]
                     r[ST_T_TD] = tt
                     r[ST_LEG] = leg

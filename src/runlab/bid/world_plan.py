@@ -134,9 +134,10 @@ def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
 
 
 @jit_inline
-def _floors(cs, wc, know, edges, heights, stones):
+def _floors(cs, wc, know, ground):
     """Floors under stance 1, stance 2 and at TD3, as the controller knows them (on a
     course: the planned stones' tops)."""
+    edges, heights, _, stones = ground
     if stones.shape[0] > 0:
         k = int(wc[WC.k])
         return (planned_stone(stones, k)[2], planned_stone(stones, k + 1)[2],
@@ -172,12 +173,13 @@ def _set_targets(cs, t):
 
 
 @jit
-def world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones):
+def world_control(cs, wc, cp, t, s, know, ground):
     """A control tick at ``t`` [s]: in flight re-plan on the floors of the known map (looked
     up at the previewed feet, iterated to a fixed point, at most four plans) and hold the
     coming foot target on its floor, ``FLOOR_INSET`` from its edges; on a course re-plan
     onto the stones, the foot target after next on its stone; in stance sample the stance
     feedback. Returns the status."""
+    edges, heights, projectable, stones = ground
     leg = int(cs[CS_LEG])
     if cs[CS_PHASE] == STANCE:
         pv = cs[CS_PLAN : CS_PLAN + 17]
@@ -189,7 +191,7 @@ def world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones):
         return 0
     for i in range(3):
         cs[CS_FB + i] = 0.0
-    z1, z2, z3 = _floors(cs, wc, know, edges, heights, stones)
+    z1, z2, z3 = _floors(cs, wc, know, ground)
     if stones.shape[0] > 0:
         status = plan_from(cs, cp, s, t, False, z1, z2, z3, False, 0.0, 0.0, stones,
                            int(wc[WC.k]))  # fmt: skip
@@ -205,7 +207,7 @@ def world_control(cs, wc, cp, t, s, know, edges, heights, projectable, stones):
         if status or not know:
             break
         _set_targets(cs, t)
-        n1, n2, n3 = _floors(cs, wc, know, edges, heights, stones)
+        n1, n2, n3 = _floors(cs, wc, know, ground)
         if n1 == z1 and n2 == z2 and n3 == z3:
             break
         z1, z2, z3 = n1, n2, n3
@@ -237,15 +239,16 @@ def world_guard(cs, wc, cp, s):
 
 
 @jit
-def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, edges, heights, stones):
+def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, ground):
     """Start stance at ``t`` [s] on ``floor`` [m] with the foot where it landed, ``(fx, fy)``
     [m]: the stance is planned around it (on a course, stance 2's foot target on the next
     stone as well). Returns the planner's status."""
+    edges, heights, _, stones = ground
     if not know:
         wc[WC.belief] = floor
         z2 = z3 = floor
     else:
-        _, z2, z3 = _floors(cs, wc, know, edges, heights, stones)
+        _, z2, z3 = _floors(cs, wc, know, ground)
     status = plan_from(cs, cp, s, t, True, floor, z2, z3, True, fx, fy, stones, int(wc[WC.k]))
     if status:
         return status

@@ -36,6 +36,9 @@ profile). ``lim`` is ``(max_length, max_swing_speed)`` [m, m/s] (``inf``: no lim
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
+
+import numpy as np
 
 from runlab._jit import jit, jit_inline
 from runlab.bid.ground import ground_height, ground_heights
@@ -64,6 +67,19 @@ FT = layout("SwingFoot", pos=3, q=9, t_state=1, target=3, t_arrive=1, t_lift=1, 
             past_n=1, h_ahead=1, h_past=1)  # fmt: skip
 #: Most samples of the path ahead.
 AHEAD_MAX = 1000
+
+
+class Swing(NamedTuple):
+    """The swing feet (:mod:`runlab.bid.world_swing`): whether they know the ground, their
+    clearance [m], ``lim`` (longest leg [m], top speed [m/s]), the feet ``ft``, the path
+    ahead and the ground behind."""
+
+    know: bool
+    clearance: float
+    lim: tuple
+    ft: np.ndarray
+    ahead: np.ndarray
+    past: np.ndarray
 
 
 def past_capacity(dt: float) -> int:
@@ -141,8 +157,11 @@ def _margin(f, tj, clearance):
 
 
 @jit
-def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
-    """Sample the path ahead of foot ``i``."""
+def _sample_ahead(sw, ground, i, min_time):
+    """Sample the path ahead of foot ``i`` over ``ground`` (a :mod:`runlab.bid.ground`
+    table)."""
+    _, clearance, _, ft, ahead, _ = sw
+    edges, heights, _, stones = ground
     f = ft[i]
     t0 = f[FT.t_state]
     t1 = f[FT.t_arrive]
@@ -162,10 +181,11 @@ def _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time):
 
 
 @jit
-def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, stones,
-                    clearance, min_time):  # fmt: skip
-    """Aim foot ``i`` at ``(tx, ty, tz)`` [m] at ``t_arrive`` [s]."""
-    f = ft[i]
+def foot_set_target(sw, ground, i, tx, ty, tz, t_arrive, min_time):
+    """Aim foot ``i`` of the feet ``sw`` (:class:`Swing`) at ``(tx, ty, tz)`` [m] at
+    ``t_arrive`` [s], over ``ground``."""
+    know = sw.know
+    f = sw.ft[i]
     tau = swing_phase(f[FT.t_lift], f[FT.t_arrive], f[FT.t_state])
     swinging = f[FT.swinging] != 0.0
     if swinging and 0.0 < tau < 0.99 and t_arrive != f[FT.t_arrive]:
@@ -181,7 +201,7 @@ def foot_set_target(ft, ahead, i, tx, ty, tz, t_arrive, know, edges, heights, st
         moved = max(moved, abs(f[FT.target + j] - f[FT.s_target + j]))
     if (f[FT.sampled] == 0.0 or abs(t_arrive - f[FT.s_arrive]) > _RESAMPLE[1]
             or moved > _RESAMPLE[0]):  # fmt: skip
-        _sample_ahead(ft, ahead, i, edges, heights, stones, clearance, min_time)
+        _sample_ahead(sw, ground, i, min_time)
         f[FT.sampled] = 1.0
         for j in range(3):
             f[FT.s_target + j] = f[FT.target + j]
@@ -228,9 +248,10 @@ def _over_envelope(f, ahead, past, i, t, rz):
 
 
 @jit
-def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
-    """Where foot ``i`` is at ``t`` [s] with the CoM at ``(cx, cy, cz)``: ``(x, y, z,
-    speed_held, reach_held)``."""
+def foot_at(sw, i, t, cx, cy, cz, min_time):
+    """Where foot ``i`` of the feet ``sw`` (:class:`Swing`) is at ``t`` [s] with the CoM at
+    ``(cx, cy, cz)``: ``(x, y, z, speed_held, reach_held)``."""
+    know, clearance, lim, ft, ahead, past = sw
     f = ft[i]
     if f[FT.swinging] == 0.0:
         return f[FT.pos], f[FT.pos + 1], f[FT.pos + 2], False, False
@@ -272,16 +293,16 @@ def foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim, min_time):
 
 
 @jit
-def feet_advance(ft, ahead, past, t, cx, cy, cz, know, edges, heights, stones, clearance,
-                 lim, min_time, counts, n_capped, n_reach):  # fmt: skip
-    """Move every swinging foot to the tick ``t`` [s]; the held
-    ticks are counted in ``counts[n_capped]``, ``counts[n_reach]``."""
+def feet_advance(sw, ground, t, cx, cy, cz, min_time, counts, n_capped, n_reach):
+    """Move every swinging foot of ``sw`` (:class:`Swing`) to the tick ``t`` [s] over
+    ``ground``; the held ticks are counted in ``counts[n_capped]``, ``counts[n_reach]``."""
+    know, clearance, _, ft, _, past = sw
+    edges, heights, _, stones = ground
     for i in range(2):
         f = ft[i]
         if f[FT.swinging] == 0.0 or t <= f[FT.t_state]:
             continue
-        x, y, z, held, reach = foot_at(ft, ahead, past, i, t, cx, cy, cz, know, clearance, lim,
-                                       min_time)  # fmt: skip
+        x, y, z, held, reach = foot_at(sw, i, t, cx, cy, cz, min_time)
         counts[n_capped] += int(held)
         counts[n_reach] += int(reach)
         s = t - f[FT.t_state]
