@@ -2,19 +2,20 @@
 observer and the limits of a real leg.
 
 :func:`simulate_world` runs BID with the extensions of :class:`WorldOptions`, each of which
-can be switched on alone. On the paper's flat floor with the paper's feet
+can be switched on alone, in the one compiled BID loop (:mod:`runlab.bid.world_loop`), the
+loop :func:`runlab.bid.simulate` runs. On the paper's flat floor with the paper's feet
 (:attr:`WorldOptions.paper_feet`: the observer, its noise, a push, the stance feedback) it
-is :func:`runlab.bid.simulate`'s compiled loop with those options as its inputs
+runs with the paper's feet and those options as its inputs
 (:class:`runlab.bid.simulate.WorldInputs`). Swinging feet, contact, known and unforeseen
 terrain (:class:`~runlab.bid.terrain.Flat`, :class:`~runlab.bid.terrain.Steps`), stepping
-stones (:class:`~runlab.bid.terrain.SteppingStones`) and leg limits run in the compiled loop
-of :mod:`runlab.bid.world_loop`. A ground of another type (a user's, with no compiled table,
+stones (:class:`~runlab.bid.terrain.SteppingStones`) and leg limits run in it with swinging
+feet. A ground of another type (a user's, with no compiled table,
 :func:`runlab.bid.ground.ground_table`) runs that loop's own code as Python, with the
 ground's methods in place of the table's kernels
 (:func:`runlab.bid.world_loop.ground_twin`; on a table's ground it gives the compiled
-loop's numbers bit for bit, ``tests/bid/test_world_compiled.py``). The run says which loop
-ran and why (:attr:`WorldRun.engine`, :attr:`WorldRun.engine_reason`). With every extension off it
-reproduces :func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
+loop's numbers bit for bit, ``tests/bid/test_world_compiled.py``). The run says which path
+ran and why (:attr:`WorldRun.engine`, :attr:`WorldRun.engine_reason`). With every extension
+off it reproduces :func:`runlab.bid.simulate` (``tests/bid/test_world.py``).
 
 - **Feet.** On the paper's flat floor without leg limits the feet are the paper's (a foot is
   put at its stance plan's mean CMP at touchdown). Everywhere else a foot gets to its
@@ -74,18 +75,19 @@ from runlab.bid.plant import (
 )
 from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
-from runlab.bid.simulate import (
-    N_FORCE_CAPPED,
-    N_OVERSTRETCHED,
+from runlab.bid.records import (
     R_FHAT,
     R_SIZE,
-    ST_FOOT,
-    ST_LEG,
-    ST_T_TD,
+    ST_FLOOR,
+    ST_KIND,
+    ST_SIZE,
     ST_T_TO,
+    PlantParams,
+    Series,
+)
+from runlab.bid.simulate import (
     BIDRun,
     LoopOutput,
-    Series,
     WorldInputs,
     loop_series,
     run_loop,
@@ -98,12 +100,9 @@ from runlab.bid.world_loop import (
     DETAIL,
     EV,
     KIND_NAMES,
-    ST_FLOOR,
-    ST_KIND,
     TD,
-    WST_SIZE,
     Control,
-    Leg,
+    Mode,
     Observer,
     Records,
     ground_twin,
@@ -240,8 +239,8 @@ class WorldRun(BIDRun):
         within the longest leg of the CoM), ``foothold_held`` flight ticks (the coming
         foot target held on its known floor, away from an edge).
     engine : str
-        Which loop ran: ``"compiled"`` (:func:`runlab.bid.simulate.run_loop` or
-        :func:`runlab.bid.world_loop.world_loop`) or ``"python"`` (a ground with no compiled
+        Which loop ran: ``"compiled"`` (:func:`runlab.bid.world_loop.world_loop`, with the
+        paper's feet or swinging ones) or ``"python"`` (a ground with no compiled
         table, :func:`runlab.bid.ground.ground_table`: the world loop's own code as Python,
         :func:`runlab.bid.world_loop.ground_twin`).
     engine_reason : str
@@ -320,16 +319,17 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
     if o.paper_feet:
         run = _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg,
                               bounds, max_stances)  # fmt: skip
-        run.engine_reason = ("the paper's feet on its flat floor: the compiled loop of "
-                             "runlab.bid.simulate (run_loop) with the world's inputs")  # fmt: skip
+        run.engine_reason = ("the paper's feet on its flat floor: the compiled BID loop "
+                             "(runlab.bid.world_loop) with the paper's feet, as "
+                             "runlab.bid.simulate, with the world's inputs")  # fmt: skip
         return run
     table = ground_table(ground)
     name = type(ground).__name__
     if table is not None:
         run = _compiled_terrain(p, o, s, z0, ground, table, world_loop, duration, dt, joystick,
                                 external_force, first_leg, bounds, max_stances)  # fmt: skip
-        run.engine_reason = (f"swinging feet on a {name} ground: the compiled world loop "
-                             "(runlab.bid.world_loop)")  # fmt: skip
+        run.engine_reason = (f"swinging feet on a {name} ground: the compiled BID loop "
+                             "(runlab.bid.world_loop) with swinging feet")  # fmt: skip
         return run
     holds = all(hasattr(ground, a) for a in ("project", "margin"))
     table = GroundTable(np.zeros(0), np.array([float(z0)]), holds, np.zeros((0, STONE.size)))
@@ -345,9 +345,9 @@ def simulate_world(p: BIDParams | None = None, duration: float = 5.0, dt: float 
 
 def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, bounds,
                     max_stances) -> WorldRun:  # fmt: skip
-    """The world on the paper's flat floor with the paper's feet (``o.paper_feet``): the one
-    compiled loop (:func:`runlab.bid.simulate.run_loop`), the observer, the known force, the
-    stance feedback and the stop after ``max_stances`` its inputs."""
+    """The world on the paper's flat floor with the paper's feet (``o.paper_feet``): the BID
+    loop with the paper's feet (:func:`runlab.bid.simulate.run_loop`); the observer, the
+    known force, the stance feedback and the stop after ``max_stances`` its inputs."""
     n = round(duration / dt)
     world = WorldInputs(np.zeros(OB_SIZE), o.observer_tau, _observer_noise(o, n), NO_LIMITS,
                         max_stances or 0, True)  # fmt: skip
@@ -356,18 +356,12 @@ def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, 
     out = run_loop(p, ctrl, s, duration, dt, joystick, external_force, bounds, world)
     series = loop_series(p, dt, out)
     ns = out.stances
-    nt = ns + int(out.in_stance and out.st.shape[0] > ns)
     st = series.pop("stances")
     stances = {k: st[k] for k in ("t_td", "t_to", "leg", "foot", "plan", "td_state", "to_state",
                                   "target2", "max_leg_length")}  # fmt: skip
     stances["floor"] = np.full(ns, float(p.z_floor))
     stances["kind"] = ["expected"] * ns
-    rows = out.st[:nt]
-    touchdowns = {"t": rows[:, ST_T_TD].copy(), "leg": rows[:, ST_LEG].astype(int),
-                  "foot": rows[:, ST_FOOT : ST_FOOT + 3].copy(), "kind": ["expected"] * nt}
-    counts = {"early": 0, "late": 0, "force_capped": int(out.counts[N_FORCE_CAPPED]),
-              "leg_overstretched": int(out.counts[N_OVERSTRETCHED]), "swing_capped": 0,
-              "swing_reach_held": 0, "foothold_held": 0}  # fmt: skip
+    counts = {name: int(out.counts[i]) for i, name in enumerate(EV._fields)}
     failure = None
     if out.status:
         if out.status in PLAUSIBILITY_REASONS:
@@ -378,7 +372,14 @@ def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, 
             failure = fail(out.status, out.t_fail, out.state)
     return WorldRun(**series, stances=stances, failure=failure, options=o,
                     terrain=Flat(p.z_floor), force_estimate=out.rec[:, R_FHAT : R_FHAT + 3],
-                    touchdowns=touchdowns, events=counts)  # fmt: skip
+                    touchdowns=_touchdowns(out.touchdowns), events=counts)  # fmt: skip
+
+
+def _touchdowns(tds: np.ndarray) -> dict:
+    """``WorldRun.touchdowns`` from the loop's rows (:data:`~runlab.bid.world_loop.TD`)."""
+    return {"t": tds[:, TD.t].copy(), "leg": tds[:, TD.leg].astype(int),
+            "foot": tds[:, TD.foot : TD.foot + 3].copy(),
+            "kind": [KIND_NAMES[int(c)] for c in tds[:, TD.kind]]}  # fmt: skip
 
 
 def _observer_noise(o: WorldOptions, n: int) -> np.ndarray:
@@ -417,7 +418,7 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     swing_lim = (math.inf, math.inf) if lim is None else (lim.max_length, lim.max_swing_speed)
     ms = int(duration / p.T_s) + 4
     rec = np.zeros((R_SIZE, n + 1)).T
-    st = np.zeros((ms, WST_SIZE))
+    st = np.zeros((ms, ST_SIZE))
     tds = np.zeros((ms + 1, TD.size))
     ap = np.zeros((ms, 4))
     counts = np.zeros(len(EV), np.int64)
@@ -426,10 +427,11 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     t0 = time.perf_counter()
     kk, ns, ntd, na, status, t_fail, value = loop(
         s, dt, n, Series(nom, cmd, phi, fext), Control(cs, wc, cp),
-        Leg(bool(p.projection), _limits(lim)), table,
+        PlantParams(float(p.m), float(p.g), float(p.z_floor), bool(p.projection),
+                    _limits(lim)), table,
         Swing(bool(o.known), float(o.swing_clearance), swing_lim, ft, ahead, past),
         Observer(np.zeros(OB_SIZE), float(o.observer_tau), _observer_noise(o, n)),
-        bounds.as_array(), max_stances or 0,
+        bounds.as_array(), Mode(False, False, max_stances or 0),
         Records(rec, st, tds, ap, counts, fail_state, detail))  # fmt: skip
     wall = time.perf_counter() - t0
     nc = ns - int(ns > 0 and st[ns - 1, ST_T_TO] == 0.0)  # the last stance took off or not
@@ -438,9 +440,7 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     series = loop_series(p, dt, out)
     series["stances"]["floor"] = st[:nc, ST_FLOOR].copy()
     series["stances"]["kind"] = [KIND_NAMES[int(c)] for c in st[:nc, ST_KIND]]
-    touchdowns = {"t": tds[:ntd, TD.t].copy(), "leg": tds[:ntd, TD.leg].astype(int),
-                  "foot": tds[:ntd, TD.foot : TD.foot + 3].copy(),
-                  "kind": [KIND_NAMES[int(c)] for c in tds[:ntd, TD.kind]]}  # fmt: skip
+    touchdowns = _touchdowns(tds[:ntd])
     events = {name: int(counts[i]) for i, name in enumerate(EV._fields)}
     events["foothold_held"] = int(wc[WC.held])
     failure = _loop_failure(status, t_fail, fail_state, value, detail, bounds, o.stones,

@@ -1,7 +1,13 @@
-"""The world loop: BID with swinging feet, contact with the real ground, known and
-unforeseen terrain, stepping stones and the leg's limits (:func:`runlab.bid.world.
-simulate_world` beyond the paper's feet), on the controller of :mod:`runlab.bid.world_plan`,
-the feet of :mod:`runlab.bid.world_swing` and the plant of :mod:`runlab.bid.plant`:
+"""The one BID loop: every run of :func:`runlab.bid.simulate` and
+:func:`runlab.bid.world.simulate_world`, controller and plant at the control ticks.
+
+It runs with one of two foot models (:class:`Mode`). **The paper's feet** (``paper``): the
+controller of :mod:`runlab.bid.controller` (Sec. III-A: re-plan in flight, the touchdown at
+the guard of Eq. 7, the stance foot put at the plan's mean CMP, Eq. 28's force), on the
+paper's flat floor; the observer, its noise, the stance feedback, a push and a stop after
+some stances are its inputs. **Swinging feet** (the world's): contact with the real ground,
+known and unforeseen terrain, stepping stones and the leg's limits, on the decisions of
+:mod:`runlab.bid.world_plan` and the feet of :mod:`runlab.bid.world_swing`:
 
 - a tick moves the swing feet to it, samples the observer, re-plans in flight (the feet
   re-aim), records, and fails on a stubbed swing foot or an implausible tick;
@@ -9,7 +15,10 @@ the feet of :mod:`runlab.bid.world_swing` and the plant of :mod:`runlab.bid.plan
   landing foot's first contact with the real ground (a bisection: an early touchdown, or a
   stub into a step's face); a foot still above the ground there falls on with the body (a
   late touchdown);
-- in stance one RK4 step of the leg force (the leg's limits included) per tick.
+- in stance one RK4 step of the leg force (the leg's limits included) per tick, for both
+  foot models.
+
+The plant is :mod:`runlab.bid.plant`'s; the records are :mod:`runlab.bid.records`'.
 
 It is compiled over a ground table of :mod:`runlab.bid.ground`. On a ground of another type
 (a user's: any object with ``height_at(x, y)`` and ``heights_at(xs, ys)``, and for a known
@@ -36,8 +45,6 @@ from runlab.bid.controller import (
     CS_FOOT,
     CS_LEG,
     CS_PHASE,
-    CS_PLAN,
-    CS_PV,
     CS_T_ARRIVE,
     CS_TARGET,
     CS_TICK,
@@ -45,6 +52,9 @@ from runlab.bid.controller import (
     STANCE,
     commanded_leg_force,
     controller_advance,
+    controller_tick,
+    controller_touchdown,
+    guard_height,
 )
 from runlab.bid.ground import (
     ground_height,
@@ -54,29 +64,22 @@ from runlab.bid.ground import (
     stone_under,
 )
 from runlab.bid.observer import OB_F_HAT, observe_tick
-from runlab.bid.planner import PV_TARGET2
-from runlab.bid.plant import flight_advance, limited_leg_force, stance_rk4, touchdown_within
+from runlab.bid.plant import flight_advance, stance_rk4, touchdown_within
 from runlab.bid.plausibility import plausibility_status
-from runlab.bid.simulate import (
-    R_CMP,
+from runlab.bid.records import (
     R_FAPP,
-    R_FCMD,
-    R_FEET,
     R_FHAT,
-    R_LEG,
-    R_PHASE,
-    R_STATE,
     R_TARGETS,
-    ST_FOOT,
-    ST_LEG,
+    ST_FLOOR,
+    ST_KIND,
     ST_MAXLEG,
-    ST_PLAN,
-    ST_T_TD,
     ST_T_TO,
-    ST_TARGET2,
-    ST_TD,
     ST_TO,
+    _copy_stance,
     _record_apex,
+    _record_leg_force,
+    _record_tick,
+    _record_touchdown,
 )
 from runlab.bid.world_plan import WC, world_control, world_guard, world_touchdown
 from runlab.bid.world_status import (
@@ -107,10 +110,6 @@ TD = layout("Touchdown", t=1, leg=1, foot=3, kind=1)
 #: Counts of the world's events, in ``WorldRun.events``' order.
 EV = codes("WorldEvents", "early", "late", "force_capped", "leg_overstretched", "swing_capped",
            "swing_reach_held", "foothold_held")  # fmt: skip
-#: Columns of a world stance beyond the loop's ``ST_*``: its floor and kind.
-ST_FLOOR = ST_MAXLEG + 1
-ST_KIND = ST_MAXLEG + 2
-WST_SIZE = ST_MAXLEG + 3
 #: Detail of a failure: which (1 a swing foot stubbed at a tick, 2 the landing foot stubbed,
 #: 3 a landing foot over the pit, 4 one off its stone), the foot, where, how deep.
 DETAIL = layout("StubDetail", which=1, foot=1, pos=3, depth=1)
@@ -164,14 +163,6 @@ class Control(NamedTuple):
     cp: np.ndarray
 
 
-class Leg(NamedTuple):
-    """The leg: Eq. (28)'s force projection (bool) and its limits ``(max_length,
-    max_force)`` [m, N] (``inf``: none)."""
-
-    projection: bool
-    limits: tuple
-
-
 class Observer(NamedTuple):
     """The disturbance observer's state (``runlab.bid.observer.OB``), its time constant
     [s] (0: none) and the noise on its samples (N + 1, 3) [m/s] ((0, 3): exact)."""
@@ -195,101 +186,119 @@ class Records(NamedTuple):
     detail: np.ndarray
 
 
-@jit
-def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observer, bounds,
-               max_stances, out):  # fmt: skip
-    """Run the world over ``nsteps`` ticks from the CoM state ``s`` (6,) at ``dt`` [s]:
-    ``series`` (:class:`Series`), ``control`` (:class:`Control`), ``leg_model`` (:class:`Leg`),
-    ``ground`` (a :class:`~runlab.bid.ground.GroundTable`), ``swing`` (:class:`Swing`),
-    ``observer`` (:class:`Observer`), the plausibility ``bounds``, a stop after
-    ``max_stances`` (0: none), recording into ``out`` (:class:`Records`).
+class Mode(NamedTuple):
+    """How the loop runs: with the paper's feet (``paper``: put at the stance plan's mean CMP
+    at touchdown, the touchdown at the guard, the controller of
+    :mod:`runlab.bid.controller`) or swinging ones (the world's: contact with the ground,
+    :mod:`runlab.bid.world_plan`'s decisions); with the paper's feet ``record_aim`` records in
+    stance the stance foot's last flight target (the world's records, see
+    :class:`runlab.bid.simulate.WorldInputs`); a stop after ``max_stances`` take-offs (0:
+    none)."""
 
-    Returns ``(recorded ticks, stances, touchdowns, apexes, status, t_fail, value)``;
-    ``out.fail_state`` and ``out.detail`` describe a failure."""
+    paper: bool
+    record_aim: bool
+    max_stances: int
+
+
+@jit
+def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, bounds, mode,
+               out):  # fmt: skip
+    """Run BID over ``nsteps`` ticks from the CoM state ``s`` (6,) at ``dt`` [s]: ``series``
+    (:class:`~runlab.bid.simulate.Series`), ``control`` (:class:`Control`), ``plant``
+    (:class:`~runlab.bid.simulate.PlantParams`), ``ground`` (a
+    :class:`~runlab.bid.ground.GroundTable`), ``swing`` (:class:`Swing`; unused with the
+    paper's feet), ``observer`` (:class:`Observer`), the plausibility ``bounds`` and ``mode``
+    (:class:`Mode`), recording into ``out`` (:class:`Records`).
+
+    Returns ``(recorded ticks, stances, touchdowns, apexes, status, t_fail, value)``: the
+    stances recorded, the last one complete once it took off; ``out.fail_state`` and
+    ``out.detail`` describe a failure."""
     nom, cmd, phi, fext = series
     cs, wc, cp = control
-    projection, limits = leg_model
+    m, g, z_floor, projection, limits = plant
     edges, heights, _, stones = ground
     know, ft = swing.know, swing.ft
     ob, tau_ob, noise = observer
+    paper, record_aim, max_stances = mode
     rec, st, tds, ap, counts, fail_state, detail = out
-    m = cp[CP_M]
-    g = cp[CP_G]
+    mc = cp[CP_M]
+    gc = cp[CP_G]
     work = np.zeros((5, 6))
-    f_leg = np.zeros((3, 3))
-    impulse = np.zeros(3)
+    f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
+    # The stance plan and foot, copied from cs at each touchdown (they change only there):
+    # private arrays, which the compiler knows no store to rec, s or st can alias, so their
+    # entries stay in registers (reading them through cs cost ~15% of the loop).
+    plan_buf = np.zeros(17)
+    foot = np.zeros(3)
+    _copy_stance(cs, plan_buf, foot)
+    plan = (plan_buf[0:5], plan_buf[5:11], plan_buf[11:17])
+    pz, px, py = plan
+    impulse = np.zeros(3)  # commanded leg-force impulse over the last tick [N s]
+    aim_x = aim_y = 0.0  # the stance leg's foot target at its last flight tick
     ns = 0  # stances recorded (the last one complete once it took off)
     ntd = 0
     na = 0
     kk = 0
     for k in range(nsteps + 1):
         t = k * dt
-        feet_advance(swing, ground, t, s[0], s[1], s[2], dt, counts, EV.swing_capped,
-                     EV.swing_reach_held)  # fmt: skip
-        for i in range(2):
-            for j in range(3):
-                cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
-        if tau_ob > 0.0:
-            observe_tick(ob, s, noise, k, m, g, tau_ob, dt, impulse)
+        if not paper:  # the swing feet move to the tick
+            feet_advance(swing, ground, t, s[0], s[1], s[2], dt, counts, EV.swing_capped,
+                         EV.swing_reach_held)  # fmt: skip
+            for i in range(2):
+                for j in range(3):
+                    cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
+        if tau_ob > 0.0:  # the observer samples the velocity at the tick
+            observe_tick(ob, s, noise, k, mc, gc, tau_ob, dt, impulse)
             for i in range(3):
                 cs[CS_FHAT + i] = ob[OB_F_HAT + i]
-        cs[CS_TICK] = t
-        cs[CS_TICK + 1] = nom[k, 0]
-        cs[CS_TICK + 2] = nom[k, 1]
-        cs[CS_TICK + 3] = cmd[k, 0]
-        cs[CS_TICK + 4] = cmd[k, 1]
-        cs[CS_TICK + 5] = phi[k]
-        cs[CS_TICK + 6] = cmd[k, 2]
-        status = world_control(cs, wc, cp, t, s, know, ground)
+        if paper:
+            status = controller_tick(cs, cp, t, s, nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1],
+                                     phi[k], cmd[k, 2])  # fmt: skip
+        else:
+            cs[CS_TICK] = t
+            cs[CS_TICK + 1] = nom[k, 0]
+            cs[CS_TICK + 2] = nom[k, 1]
+            cs[CS_TICK + 3] = cmd[k, 0]
+            cs[CS_TICK + 4] = cmd[k, 1]
+            cs[CS_TICK + 5] = phi[k]
+            cs[CS_TICK + 6] = cmd[k, 2]
+            status = world_control(cs, wc, cp, t, s, know, ground)
         if status != 0:
             fail_state[:] = s
             return kk, ns, ntd, na, status, t, math.nan
         stance = cs[CS_PHASE] == STANCE
         leg = int(cs[CS_LEG])
-        if not stance:
+        if not stance and not paper:
             for i in range(2):
                 foot_set_target(swing, ground, i, cs[CS_TARGET + 2 * i],
                                 cs[CS_TARGET + 2 * i + 1], wc[WC.target_z + i],
                                 cs[CS_T_ARRIVE + i], dt)  # fmt: skip
-        plan = cs[CS_PLAN : CS_PLAN + 17]
-        pz, px, py = plan[0:5], plan[5:11], plan[11:17]
-        fh = cs[CS_FHAT : CS_FHAT + 3]
-        fb = cs[CS_FB : CS_FB + 3]
-        foot = cs[CS_FOOT : CS_FOOT + 3]
+        # The known force and the stance feedback change only at the ticks.
+        fh = (cs[CS_FHAT], cs[CS_FHAT + 1], cs[CS_FHAT + 2])
+        fb = (cs[CS_FB], cs[CS_FB + 1], cs[CS_FB + 2])
         # ---- record
-        for i in range(6):
-            rec[k, R_STATE + i] = s[i]
-        rec[k, R_PHASE] = cs[CS_PHASE]
-        rec[k, R_LEG] = leg
-        for i in range(6):
-            rec[k, R_FEET + i] = cs[CS_FEET + i]
-        for i in range(4):
-            rec[k, R_TARGETS + i] = cs[CS_TARGET + i]
+        _record_tick(rec, k, s, cs)
         for i in range(3):
             rec[k, R_FHAT + i] = cs[CS_FHAT + i]
         fax = fay = faz = 0.0
-        fcx = fcy = fcz = 0.0
         if stance:
-            fcx, fcy, fcz = commanded_leg_force(cs[CS_TS], pz, px, py, m, g, fh, fb)
-            fax, fay, faz, _, _ = limited_leg_force(fcx, fcy, fcz, s[0], s[1], s[2], foot,
-                                                    projection, limits[0], limits[1])  # fmt: skip
-        rec[k, R_FCMD] = fcx
-        rec[k, R_FCMD + 1] = fcy
-        rec[k, R_FCMD + 2] = fcz
-        rec[k, R_FAPP] = fax
-        rec[k, R_FAPP + 1] = fay
-        rec[k, R_FAPP + 2] = faz
-        if stance and faz > 1e-9 * m * g:
-            hh = (s[2] - wc[WC.floor]) / faz
-            rec[k, R_CMP] = s[0] - fax * hh
-            rec[k, R_CMP + 1] = s[1] - fay * hh
-        else:
-            rec[k, R_CMP] = cs[CS_TARGET + 2 * leg]
-            rec[k, R_CMP + 1] = cs[CS_TARGET + 2 * leg + 1]
+            # At a vanishing force the CMP recorded is the limit of the plan's (the paper's),
+            # the stance foot's last flight target (the world's records of the paper's
+            # feet), or the stance leg's target (swinging feet)
+            if paper and record_aim:
+                rec[k, R_TARGETS + 2 * leg] = aim_x
+                rec[k, R_TARGETS + 2 * leg + 1] = aim_y
+            if not paper:
+                aim_x = cs[CS_TARGET + 2 * leg]
+                aim_y = cs[CS_TARGET + 2 * leg + 1]
+            _record_leg_force(rec, k, s, cs[CS_TS], cp, plan, foot, m, g,
+                              z_floor if paper else wc[WC.floor], projection, fh, fb, limits,
+                              record_aim or not paper, (aim_x, aim_y))  # fmt: skip
+            fax, fay, faz = rec[k, R_FAPP], rec[k, R_FAPP + 1], rec[k, R_FAPP + 2]
         kk = k + 1
         # ---- a stubbed swing foot, an implausible tick
         for i in range(2):
-            if ft[i, FT.swinging] == 0.0 or ft[i, FT.attached] != 0.0:
+            if paper or ft[i, FT.swinging] == 0.0 or ft[i, FT.attached] != 0.0:
                 continue
             depth = (ground_height(edges, heights, stones, ft[i, FT.pos], ft[i, FT.pos + 1])
                      - ft[i, FT.pos + 2])  # fmt: skip
@@ -321,7 +330,9 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
                 leg = int(cs[CS_LEG])
                 az = fe[2] / m - g
                 kind = KIND.expected
-                if ft[leg, FT.attached] != 0.0:  # falling on with the body
+                if paper:
+                    tau = touchdown_within(s[2], s[5], az, guard_height(cs, cp, s), rem)
+                elif ft[leg, FT.attached] != 0.0:  # falling on with the body
                     ox, oy, oz = ft[leg, FT.offset], ft[leg, FT.offset + 1], ft[leg, FT.offset + 2]
                     gz = ground_height(edges, heights, stones, s[0] + ox, s[1] + oy)
                     tau = touchdown_within(s[2], s[5], az, gz - oz, rem)
@@ -353,61 +364,61 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
                 rem -= h
                 if tau < 0.0:
                     break
-                # the landing foot: a touchdown where it is, or on down with the body
-                x, y, z, _, _ = foot_at(swing, leg, tt, s[0], s[1], s[2], dt)
-                gz = ground_height(edges, heights, stones, x, y)
-                course = stones.shape[0] > 0
-                over_pit = course and gz <= heights[0]
-                if z - gz > CONTACT_TOL and not over_pit:
-                    foot_attach(ft, leg, x - s[0], y - s[1], z - s[2])
-                else:
-                    row = tds[ntd]
-                    row[TD.t] = tt
-                    row[TD.leg] = leg
-                    row[TD.foot] = x
-                    row[TD.foot + 1] = y
-                    row[TD.foot + 2] = gz
-                    row[TD.kind] = kind
-                    ntd += 1
-                    missed = 0.0
-                    if course and z - gz > CONTACT_TOL:  # still above the pit: a fall
-                        row[TD.kind] = KIND.pit
-                        missed = 3.0
-                    elif course and not on_planned_stone(stones, int(wc[WC.k]), x, y,
-                                                         stone_under(stones, x, y)):  # fmt: skip
-                        missed = 4.0
-                    if missed != 0.0:
-                        fail_state[:] = s
-                        detail[DETAIL.which] = missed
-                        detail[DETAIL.foot] = leg
-                        detail[DETAIL.pos] = x
-                        detail[DETAIL.pos + 1] = y
-                        detail[DETAIL.pos + 2] = gz
-                        return kk, ns, ntd, na, MISSED_STONE, tt, math.nan
-                    if kind == KIND.early:
-                        counts[EV.early] += 1
-                    elif kind == KIND.late:
-                        counts[EV.late] += 1
-                    foot_plant(ft, leg, x, y, gz)
-                    status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, ground)
+                landed = True
+                if paper:  # the foot put at the plan's mean CMP
+                    aim_x = cs[CS_TARGET + 2 * leg]
+                    aim_y = cs[CS_TARGET + 2 * leg + 1]
+                    status = controller_touchdown(cs, cp, tt, s)
                     if status != 0:
                         fail_state[:] = s
                         return kk, ns, ntd, na, status, tt, math.nan
-                    other = 1 - leg
-                    foot_set_target(swing, ground, other, cs[CS_TARGET + 2 * other],
-                                    cs[CS_TARGET + 2 * other + 1], wc[WC.target_z + other],
-                                    cs[CS_T_ARRIVE + other], dt)  # fmt: skip
+                    x, y, gz = cs[CS_FOOT], cs[CS_FOOT + 1], cs[CS_FOOT + 2]
+                    _touchdown_row(tds[ntd], tt, leg, x, y, gz, kind)
+                    ntd += 1
+                else:  # the landing foot: a touchdown where it is, or on down with the body
+                    x, y, z, _, _ = foot_at(swing, leg, tt, s[0], s[1], s[2], dt)
+                    gz = ground_height(edges, heights, stones, x, y)
+                    course = stones.shape[0] > 0
+                    over_pit = course and gz <= heights[0]
+                    landed = not (z - gz > CONTACT_TOL and not over_pit)
+                    if not landed:
+                        foot_attach(ft, leg, x - s[0], y - s[1], z - s[2])
+                    else:
+                        row = tds[ntd]
+                        _touchdown_row(row, tt, leg, x, y, gz, kind)
+                        ntd += 1
+                        missed = 0.0
+                        if course and z - gz > CONTACT_TOL:  # still above the pit: a fall
+                            row[TD.kind] = KIND.pit
+                            missed = 3.0
+                        elif course and not on_planned_stone(
+                                stones, int(wc[WC.k]), x, y, stone_under(stones, x, y)):
+                            missed = 4.0
+                        if missed != 0.0:
+                            fail_state[:] = s
+                            detail[DETAIL.which] = missed
+                            detail[DETAIL.foot] = leg
+                            detail[DETAIL.pos] = x
+                            detail[DETAIL.pos + 1] = y
+                            detail[DETAIL.pos + 2] = gz
+                            return kk, ns, ntd, na, MISSED_STONE, tt, math.nan
+                        if kind == KIND.early:
+                            counts[EV.early] += 1
+                        elif kind == KIND.late:
+                            counts[EV.late] += 1
+                        foot_plant(ft, leg, x, y, gz)
+                        status = world_touchdown(cs, wc, cp, tt, s, gz, x, y, know, ground)
+                        if status != 0:
+                            fail_state[:] = s
+                            return kk, ns, ntd, na, status, tt, math.nan
+                        other = 1 - leg
+                        foot_set_target(swing, ground, other, cs[CS_TARGET + 2 * other],
+                                        cs[CS_TARGET + 2 * other + 1], wc[WC.target_z + other],
+                                        cs[CS_T_ARRIVE + other], dt)  # fmt: skip
+                if landed:  # the stance starts: its record, its plan and foot
+                    _copy_stance(cs, plan_buf, foot)
                     r = st[ns]
-                    r[ST_T_TD] = tt
-                    r[ST_LEG] = leg
-                    for j in range(3):
-                        r[ST_FOOT + j] = cs[CS_FOOT + j]
-                    for j in range(17):
-                        r[ST_PLAN + j] = cs[CS_PLAN + j]
-                    for j in range(6):
-                        r[ST_TD + j] = s[j]
-                    r[ST_TARGET2] = cs[CS_PV + PV_TARGET2]
-                    r[ST_TARGET2 + 1] = cs[CS_PV + PV_TARGET2 + 1]
+                    _record_touchdown(r, tt, s, cs)
                     r[ST_FLOOR] = gz
                     r[ST_KIND] = kind
                     r[ST_MAXLEG] = 0.0
@@ -415,8 +426,9 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
             else:
                 ts = cs[CS_TS]
                 h = min(rem, cp[CP_T_S] - ts)
-                for j in range(3):
-                    fx, fy, fz = commanded_leg_force(ts + 0.5 * j * h, pz, px, py, m, g, fh, fb)
+                for j in range(3):  # nodes ts, ts + 0.5 h, ts + h: (0.5 j) h is exact
+                    fx, fy, fz = commanded_leg_force(ts + 0.5 * j * h, pz, px, py, mc, gc, fh,
+                                                     fb)  # fmt: skip
                     f_leg[j, 0] = fx
                     f_leg[j, 1] = fy
                     f_leg[j, 2] = fz
@@ -436,7 +448,8 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
                     r[ST_T_TO] = tt
                     for j in range(6):
                         r[ST_TO + j] = s[j]
-                    foot_lift(ft, 1 - int(cs[CS_LEG]), tt)
+                    if not paper:
+                        foot_lift(ft, 1 - int(cs[CS_LEG]), tt)
             finite = True
             for i in range(6):
                 finite = finite and math.isfinite(s[i])
@@ -450,6 +463,15 @@ def world_loop(s, dt, nsteps, series, control, leg_model, ground, swing, observe
             break
     return kk, ns, ntd, na, 0, math.nan, math.nan
 
+
+@jit_inline
+def _touchdown_row(row, t, leg, x, y, z, kind):
+    row[TD.t] = t
+    row[TD.leg] = leg
+    row[TD.foot] = x
+    row[TD.foot + 1] = y
+    row[TD.foot + 2] = z
+    row[TD.kind] = kind
 
 
 def ground_twin(ground):
