@@ -77,6 +77,17 @@ class PlantParams(NamedTuple):
     limits: tuple
 
 
+def tick_records(n: int) -> np.ndarray:
+    """Zeroed per-tick records (at least ``n + 1`` ticks, ``R_SIZE`` columns) for the loop.
+
+    Column-major storage behind a (tick, column) view: the loop writes ``rec[k, c]`` and
+    every time series of a run is a view of contiguous columns, not a copy (copies cost ~20%
+    of a run). One spare tick keeps the array column-major only: a one-tick array would be
+    row-major as well, a second type the loop would be compiled for anew (tens of seconds).
+    """
+    return np.zeros((R_SIZE, n + 2)).T
+
+
 @jit_inline
 def _record_tick(rec, k, s, cs):
     """Record the state and the controller's outputs at tick ``k``; in flight the CMP column

@@ -49,7 +49,6 @@ from runlab.bid.records import (
     R_FEET,
     R_LEG,
     R_PHASE,
-    R_SIZE,
     R_STATE,
     R_TARGETS,
     ST_FOOT,
@@ -64,6 +63,7 @@ from runlab.bid.records import (
     ST_TO,
     PlantParams,
     Series,
+    tick_records,
 )
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.bid.terrain import Flat
@@ -301,9 +301,7 @@ def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, 
     nom, phi = integrate_joystick(cmd, dt, s[:2], ctrl.heading0)
     fext = sample_force(external_force, t)
     ms = int(duration / p.T_s) + 4
-    # Column-major storage behind a (tick, column) view: the loop writes rec[k, c] and every
-    # time series below is a view of contiguous columns, not a copy (copies cost ~20% of a run).
-    rec = np.zeros((R_SIZE, n + 1)).T
+    rec = tick_records(n)
     st = np.zeros((ms, ST_SIZE))
     tds = np.zeros((ms + 1, TD.size))
     ap = np.zeros((ms + 2, 4))

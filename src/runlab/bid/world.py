@@ -77,13 +77,13 @@ from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
 from runlab.bid.records import (
     R_FHAT,
-    R_SIZE,
     ST_FLOOR,
     ST_KIND,
     ST_SIZE,
     ST_T_TO,
     PlantParams,
     Series,
+    tick_records,
 )
 from runlab.bid.simulate import (
     BIDRun,
@@ -417,7 +417,7 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     lim = o.limits
     swing_lim = (math.inf, math.inf) if lim is None else (lim.max_length, lim.max_swing_speed)
     ms = int(duration / p.T_s) + 4
-    rec = np.zeros((R_SIZE, n + 1)).T
+    rec = tick_records(n)
     st = np.zeros((ms, ST_SIZE))
     tds = np.zeros((ms + 1, TD.size))
     ap = np.zeros((ms, 4))
