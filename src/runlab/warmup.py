@@ -5,7 +5,8 @@ biped run of a fresh install spends most of its time there (about 40 s on a 2-co
 machine). :func:`warm` runs one tiny case of each compiled path: the SLIP map and
 dead-beat, the TSLIP-VPPC map and dead-beat, the biped's compiled loop under both
 controllers and the controller's own compiled law, a BID run, the BID controller called
-from Python (a user's loop), and the world loop with swinging feet on steps and stones.
+from Python (a user's loop), and the world loop with swinging feet on steps, stones and a
+user's own ground (the loop's code run as Python, its kernels called from there).
 ``make`` calls it (``runlab warmup``) right after installing, so ``make run`` and ``make
 test`` share the cache.
 """
@@ -77,10 +78,16 @@ def _bid_world() -> None:
     from runlab.bid.terrain import Steps, course
     from runlab.bid.world import LegLimits, WorldOptions, simulate_world
 
+    class _OwnGround:  # a user's ground: the loop's code as Python, its kernels called
+        def height_at(self, x, y):
+            return 0.05 if x >= 0.5 else 0.0
+
     p = BIDParams()
     for o in (WorldOptions(terrain=Steps((0.5,), (0.0, 0.05)), limits=LegLimits(),
                            observer_tau=0.2, observer_noise=0.01),
-              WorldOptions(stones=course())):  # fmt: skip
+              WorldOptions(stones=course()),
+              WorldOptions(terrain=_OwnGround(), limits=LegLimits(), stance_gains=(1.0, 1.0),
+                           observer_tau=0.2, observer_noise=0.01)):  # fmt: skip
         simulate_world(p, 0.6, 1e-3, constant(1.0), vel0=(1.0, 0.0, 0.0), options=o)
 
 
@@ -90,7 +97,7 @@ STEPS: tuple[tuple[str, Callable[[], None]], ...] = (
     ("biped compiled loop, both controllers", _biped),
     ("BID closed loop", _bid),
     ("BID controller from Python", _bid_controller),
-    ("BID world loop (steps, stones)", _bid_world),
+    ("BID world loop (steps, stones, a user's ground)", _bid_world),
 )
 
 
