@@ -18,13 +18,13 @@ os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 import numpy as np
 
 from runlab.bid import BIDController, BIDParams, simulate
-from runlab.bid.planner import PV_SIZE, Command, CoMState, gait, plan_preview, preview_kernel
+from runlab.bid.planner import PV, Command, CoMState, gait, plan_preview, preview_kernel
 from runlab.bid.steering import constant
 
 
 def replan_kernel_s(p: BIDParams, reps: int = 20_000) -> float:
     """Median time of one compiled re-plan (preview_kernel), in batches of 1000 calls."""
-    pv = np.zeros(PV_SIZE)
+    pv = np.zeros(PV.size)
     # the records as plain tuples (preview_kernel's Python calling convention)
     args = (tuple(CoMState(0.0, 0.01, 0.02, 1.08, 2.0, 0.1, -0.6, False)),
             tuple(Command(0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0)), tuple(gait(p)), p.z_floor, pv)

@@ -14,15 +14,7 @@ from hypothesis import strategies as st
 from runlab.bid import BIDParams, simulate
 from runlab.bid.flight import touchdown_height
 from runlab.bid.planner import (
-    PV_DT_TD1,
-    PV_FOOT1,
-    PV_PX1,
-    PV_PY1,
-    PV_PZ1,
-    PV_SIZE,
-    PV_TARGET2,
-    PV_TF1,
-    PV_X_TD1,
+    PV,
     Accel,
     Command,
     CoMState,
@@ -69,7 +61,7 @@ def test_per_step_floors_and_a_known_force_stay_dead_beat(z, vz, vx, vy, zf, acc
     targets over each step's floor, and the leg force vanishes at touchdown and take-off."""
     zf1, zf2, zf3 = zf
     ax, ay, az = acc
-    pv = np.zeros(PV_SIZE)
+    pv = np.zeros(PV.size)
     status = preview_general(CoMState(0.0, 0.0, 0.0, zf1 + z, vx, vy, vz, False),
                              Command(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0), gait(P),
                              Floors(zf1, zf2, zf3), Accel(ax, ay, az),
@@ -77,12 +69,12 @@ def test_per_step_floors_and_a_known_force_stay_dead_beat(z, vz, vx, vy, zf, acc
     assert status == 0
     ge = P.g - az
     # TD1: the flight from the state under the known acceleration, Eq. (7) on floor zf1
-    dt1 = pv[PV_DT_TD1]
+    dt1 = pv[PV.dt_td1]
     z_td = zf1 + touchdown_height(zf1 + z, vz, zf1, P.dz_TD, P.d_apex_TD_min, ge)
     assert zf1 + z + vz * dt1 - 0.5 * ge * dt1**2 == pytest.approx(z_td, abs=1e-9)
-    x1 = pv[PV_X_TD1 : PV_X_TD1 + 3]
+    x1 = pv[PV.x_td1 : PV.x_td1 + 3]
     assert x1[0] == pytest.approx(vx * dt1 + 0.5 * ax * dt1**2, abs=1e-12)
-    pz, px, py = pv[PV_PZ1 : PV_PZ1 + 5], pv[PV_PX1 : PV_PX1 + 6], pv[PV_PY1 : PV_PY1 + 6]
+    pz, px, py = pv[PV.pz1 : PV.pz1 + 5], pv[PV.px1 : PV.px1 + 6], pv[PV.py1 : PV.py1 + 6]
     T = P.T_s
     # leg force m (acc_plan - a) + m g e_z vanishes at touchdown and take-off
     for ts in (0.0, T):
@@ -94,14 +86,14 @@ def test_per_step_floors_and_a_known_force_stay_dead_beat(z, vz, vx, vy, zf, acc
     assert vzto > 0.0
     apex = zto + vzto**2 / (2 * ge)
     assert apex == pytest.approx(max(zf1, zf2) + P.dz_apex, abs=1e-9)
-    tf = pv[PV_TF1]
+    tf = pv[PV.tf1]
     z2 = zto + vzto * tf - 0.5 * ge * tf**2
     assert z2 == pytest.approx(zf2 + min(P.dz_TD, apex - zf2 - P.d_apex_TD_min), abs=1e-9)
     for c, a, target in ((px, ax, tgt[0]), (py, ay, tgt[1])):
         x2 = _poly(c, T) + _poly(c, T, 1) * tf + 0.5 * a * tf**2
         assert x2 == pytest.approx(target, abs=1e-9)
-    assert np.all(np.isfinite(pv[PV_FOOT1 : PV_FOOT1 + 2]))
-    assert pv[PV_TARGET2] == tgt[0]
+    assert np.all(np.isfinite(pv[PV.foot1 : PV.foot1 + 2]))
+    assert pv[PV.target2] == tgt[0]
 
 
 def test_unforeseen_steps_no_fall_and_periodic_again_within_the_reported_strides():
@@ -206,12 +198,12 @@ def test_cli_scenarios_give_the_documented_keys(name, keys, tmp_path, capsys):
 def test_full_scenarios_meet_their_claims():
     """The full settings of the five scenarios (the README's table)."""
     from runlab.experiments.englsberger import (
-        limits,
-        platform_jump,
-        push_observer,
-        stepping_stones,
-        terrain_unknown,
-    )
+    limits,
+    platform_jump,
+    push_observer,
+    stepping_stones,
+    terrain_unknown,
+)
 
     s = stepping_stones.run().summary
     assert s["crossed"] and s["check_problems"] == [] and s["touchdowns"] == 16

@@ -21,8 +21,8 @@ a point-foot plant then applies Eq. (29) to the commanded force.
 
 The compiled kernels (``controller_*``, :func:`guard_height`, :func:`stance_force`,
 :func:`stance_plan` with :func:`desired_leg_force`) work on two flat arrays, so that compiled
-loops call them too: the controller state ``cs`` (layout ``CS_*``) and the parameters ``cp``
-(layout ``CP_*``, :func:`controller_params`). :class:`BIDController` wraps them for a Python
+loops call them too: the controller state ``cs`` (layout :data:`CS`) and the parameters ``cp``
+(layout :data:`CP`, :func:`controller_params`). :class:`BIDController` wraps them for a Python
 loop; ``tests/bid/test_controller.py`` drives it from a plain-Python simulator and
 reproduces :func:`runlab.bid.simulate` exactly.
 """
@@ -37,14 +37,7 @@ from runlab._jit import jit, jit_inline
 from runlab.bid.flight import touchdown_height
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import (
-    PV_DT_TD1,
-    PV_FOOT1,
-    PV_FOOT2,
-    PV_PX1,
-    PV_PY1,
-    PV_PZ1,
-    PV_SIZE,
-    PV_T_TD2,
+    PV,
     STATUS_MESSAGES,
     STATUS_REASONS,
     TOUCHDOWN_BELOW_FLOOR,
@@ -62,6 +55,7 @@ from runlab.bid.steering import JoystickProfile, sample_joystick
 from runlab.bid.swing import swing_reference
 from runlab.bid.vertical import InfeasiblePlan
 from runlab.errors import InvalidParameter
+from runlab.layout import layout
 from runlab.parameters import real
 
 FLIGHT = 0
@@ -70,64 +64,51 @@ STANCE = 1
 #: stance leg, 0 left, 1 right), as the biped's.
 MODE_FLIGHT = -1
 
-# Layout of the controller state ``cs`` (floats; legs: 0 left, 1 right).
-CS_PHASE = 0  # FLIGHT or STANCE
-CS_LEG = 1  # stance leg in stance, next stance leg in flight
-CS_TS = 2  # stance timer t_s [s]
-CS_T_TD = 3  # time of the last touchdown [s]
-CS_Z_GUARD = 4  # touchdown height of the last guard evaluation [m]
-CS_TICK = 5  # 7: last control tick: t, nominal x, y, joystick xdot, ydot, heading, yaw rate
-CS_FOOT = 12  # 3: stance foot [m]
-CS_PLAN = 15  # 17: stance plan pz (5), px (6), py (6), ascending powers of t_s
-CS_LIFTOFF = 32  # 2 x 2: lift-off point (x, y) of each foot [m]
-CS_T_LIFTOFF = 36  # 2: lift-off time of each foot [s]
-CS_TARGET = 38  # 2 x 2: foot target (x, y) of each leg [m]
-CS_T_ARRIVE = 42  # 2: previewed touchdown time of each leg [s]
-CS_FEET = 44  # 2 x 3: foot positions [m] (swing references; the stance foot on the floor)
-CS_PV = 50  # PV_SIZE: the latest preview (runlab.bid.planner layout)
-CS_FHAT = CS_PV + PV_SIZE  # 3: the known external force f_hat [N] (an observer's estimate)
-CS_FB = CS_FHAT + 3  # 3: stance feedback [N], sampled at the last tick and held over it
-CS_SIZE = CS_FB + 3
-
-# Layout of the controller parameters ``cp``.
-CP_M = 0
-CP_G = 1
-CP_T_S = 2
-CP_Z_FLOOR = 3
-CP_DZ_APEX = 4
-CP_DZ_TD = 5
-CP_D_MIN = 6
-CP_SWAY = 7
-CP_N_CMP = 8
-CP_GUARD_DESIRED = 9
-CP_KP = 10  # stance feedback gains [1/s^2], [1/s] (0: none, the paper)
-CP_KD = 11
-CP_SIZE = 12
+# Legs: 0 left, 1 right.
+#: The controller's state ``cs`` (one float array): phase (``FLIGHT`` or ``STANCE``); the
+#: stance leg in stance, the next one in flight; the stance timer t_s [s]; the time of the
+#: last touchdown [s]; the touchdown height of the last guard evaluation [m]; the last
+#: control tick (t, nominal x, y, joystick xdot, ydot, heading, yaw rate); the stance foot
+#: [m]; the stance plan (pz 5, px 6, py 6, ascending powers of t_s); each foot's lift-off
+#: point (x, y) [m] and time [s]; each leg's foot target (x, y) [m] and previewed touchdown
+#: time [s]; the foot positions (2 x 3) [m] (swing references; the stance foot on the
+#: floor); the latest preview (:data:`runlab.bid.planner.PV`); the known external force
+#: f_hat [N] (an observer's estimate); the stance feedback [N], sampled at the last tick and
+#: held over it.
+CS = layout("ControllerState", phase=1, leg=1, ts=1, t_td=1, z_guard=1, tick=7, foot=3,
+            plan=17, liftoff=4, t_liftoff=2, target=4, t_arrive=2, feet=6, pv=PV.size,
+            fhat=3, fb=3)  # fmt: skip
+#: The controller's parameters ``cp``: mass [kg], gravity [m/s^2], the stance time [s], the
+#: floor [m], the apex and touchdown heights [m], the least CoM-to-CMP distance [m], the
+#: sway, the CMP samples, the guard (1: the desired one), the stance feedback gains
+#: [1/s^2], [1/s] (0: none, the paper).
+CP = layout("ControllerParams", m=1, g=1, t_s=1, z_floor=1, dz_apex=1, dz_td=1, d_min=1,
+            sway=1, n_cmp=1, guard_desired=1, kp=1, kd=1)  # fmt: skip
 
 GUARDS = ("predicted", "desired")
 
 
 def controller_params(p: BIDParams, touchdown_guard: str = "predicted",
                       stance_gains: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
-    """The parameter vector ``cp`` of the compiled kernels (layout ``CP_*``).
+    """The parameter vector ``cp`` of the compiled kernels (layout :data:`CP`).
 
     ``stance_gains`` ``(kp, kd)`` [1/s^2, 1/s]: the stance feedback beyond the paper
     (:func:`stance_feedback`); ``(0, 0)``, none.
     """
     if touchdown_guard not in GUARDS:
         raise InvalidParameter("touchdown_guard", touchdown_guard, "'predicted' or 'desired'")
-    cp = np.zeros(CP_SIZE)
-    cp[CP_M] = p.m
-    cp[CP_G] = p.g
-    cp[CP_T_S] = p.T_s
-    cp[CP_Z_FLOOR] = p.z_floor
-    cp[CP_DZ_APEX] = p.dz_apex
-    cp[CP_DZ_TD] = p.dz_TD
-    cp[CP_D_MIN] = p.d_apex_TD_min
-    cp[CP_SWAY] = p.dx_com_TD
-    cp[CP_N_CMP] = p.n_cmp
-    cp[CP_GUARD_DESIRED] = touchdown_guard == "desired"
-    cp[CP_KP], cp[CP_KD] = stance_gains
+    cp = np.zeros(CP.size)
+    cp[CP.m] = p.m
+    cp[CP.g] = p.g
+    cp[CP.t_s] = p.T_s
+    cp[CP.z_floor] = p.z_floor
+    cp[CP.dz_apex] = p.dz_apex
+    cp[CP.dz_td] = p.dz_TD
+    cp[CP.d_min] = p.d_apex_TD_min
+    cp[CP.sway] = p.dx_com_TD
+    cp[CP.n_cmp] = p.n_cmp
+    cp[CP.guard_desired] = touchdown_guard == "desired"
+    cp[CP.kp], cp[CP.kd] = stance_gains
     return cp
 
 
@@ -149,7 +130,7 @@ def desired_leg_force(ts: float, pz: np.ndarray, px: np.ndarray, py: np.ndarray,
 @jit
 def stance_plan(cs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Views ``(pz, px, py)`` of the stance plan in ``cs`` (they follow every re-plan)."""
-    plan = cs[CS_PLAN : CS_PLAN + 17]
+    plan = cs[CS.plan : CS.plan + 17]
     return plan[0:5], plan[5:11], plan[11:17]
 
 
@@ -167,8 +148,8 @@ def stance_force(cs: np.ndarray, cp: np.ndarray, ts: float) -> tuple[float, floa
     """The commanded leg force [N] at stance time ``ts`` [s] of the current plan
     (:func:`commanded_leg_force`: Eq. 28, less ``f_hat``, plus the held feedback)."""
     pz, px, py = stance_plan(cs)
-    return commanded_leg_force(ts, pz, px, py, cp[CP_M], cp[CP_G], cs[CS_FHAT : CS_FHAT + 3],
-                               cs[CS_FB : CS_FB + 3])  # fmt: skip
+    return commanded_leg_force(ts, pz, px, py, cp[CP.m], cp[CP.g], cs[CS.fhat : CS.fhat + 3],
+                               cs[CS.fb : CS.fb + 3])  # fmt: skip
 
 
 @jit_inline
@@ -189,49 +170,49 @@ def stance_feedback(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> None:
     """Sample the stance feedback (:func:`feedback_force`) of the current plan into ``cs``
     from the measured state ``s`` (6,); held until the next tick."""
     pz, px, py = stance_plan(cs)
-    fx, fy, fz = feedback_force(cs[CS_TS], pz, px, py, s, cp[CP_M], cp[CP_KP], cp[CP_KD])
-    cs[CS_FB] = fx
-    cs[CS_FB + 1] = fy
-    cs[CS_FB + 2] = fz
+    fx, fy, fz = feedback_force(cs[CS.ts], pz, px, py, s, cp[CP.m], cp[CP.kp], cp[CP.kd])
+    cs[CS.fb] = fx
+    cs[CS.fb + 1] = fy
+    cs[CS.fb + 2] = fz
 
 
 @jit_inline
 def gait_of(cp: np.ndarray) -> Gait:
     """The planner's fixed parameters (:class:`~runlab.bid.planner.Gait`) in ``cp``."""
-    return Gait(cp[CP_T_S], cp[CP_G], cp[CP_DZ_APEX], cp[CP_DZ_TD], cp[CP_D_MIN], cp[CP_SWAY],
-                int(cp[CP_N_CMP]))  # fmt: skip
+    return Gait(cp[CP.t_s], cp[CP.g], cp[CP.dz_apex], cp[CP.dz_td], cp[CP.d_min], cp[CP.sway],
+                int(cp[CP.n_cmp]))  # fmt: skip
 
 
 @jit_inline
 def _preview(cs, cp, t, s, at_td, nom_x, nom_y, vx, vy, phi, yaw):
     """The preview on the flat floor under the known force ``f_hat`` (the planner's known
     acceleration ``f_hat / m``: zero in the paper, :func:`preview_kernel`'s case)."""
-    side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
-    m = cp[CP_M]
-    zf = cp[CP_Z_FLOOR]
+    side = 1.0 if cs[CS.leg] == 0.0 else -1.0
+    m = cp[CP.m]
+    zf = cp[CP.z_floor]
     return preview_general(
         CoMState(t, s[0], s[1], s[2], s[3], s[4], s[5], at_td),
         Command(nom_x, nom_y, vx, vy, phi, yaw, side), gait_of(cp), Floors(zf, zf, zf),
-        Accel(cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m, cs[CS_FHAT + 2] / m),
-        Targets(False, 0.0, 0.0, 0.0, 0.0), cs[CS_PV : CS_PV + PV_SIZE],
+        Accel(cs[CS.fhat] / m, cs[CS.fhat + 1] / m, cs[CS.fhat + 2] / m),
+        Targets(False, 0.0, 0.0, 0.0, 0.0), cs[CS.pv : CS.pv + PV.size],
     )  # fmt: skip
 
 
 @jit_inline
 def _set_target(cs, leg, x, y):
-    cs[CS_TARGET + 2 * leg] = x
-    cs[CS_TARGET + 2 * leg + 1] = y
+    cs[CS.target + 2 * leg] = x
+    cs[CS.target + 2 * leg + 1] = y
 
 
 @jit_inline
 def _swing(cs, leg, t, z_floor):
     i = 2 * leg
-    x, y, z = swing_reference(cs[CS_LIFTOFF + i], cs[CS_LIFTOFF + i + 1], cs[CS_T_LIFTOFF + leg],
-                              cs[CS_TARGET + i], cs[CS_TARGET + i + 1], cs[CS_T_ARRIVE + leg], t,
+    x, y, z = swing_reference(cs[CS.liftoff + i], cs[CS.liftoff + i + 1], cs[CS.t_liftoff + leg],
+                              cs[CS.target + i], cs[CS.target + i + 1], cs[CS.t_arrive + leg], t,
                               z_floor)  # fmt: skip
-    cs[CS_FEET + 3 * leg] = x
-    cs[CS_FEET + 3 * leg + 1] = y
-    cs[CS_FEET + 3 * leg + 2] = z
+    cs[CS.feet + 3 * leg] = x
+    cs[CS.feet + 3 * leg + 1] = y
+    cs[CS.feet + 3 * leg + 2] = z
 
 
 @jit
@@ -241,17 +222,17 @@ def controller_start(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, le
     Both feet rest on the floor under the CoM, lifted off at ``t``.
     """
     cs[:] = 0.0
-    cs[CS_LEG] = leg
-    cs[CS_TICK] = t
+    cs[CS.leg] = leg
+    cs[CS.tick] = t
     for i in range(2):
-        cs[CS_LIFTOFF + 2 * i] = s[0]
-        cs[CS_LIFTOFF + 2 * i + 1] = s[1]
-        cs[CS_T_LIFTOFF + i] = t
+        cs[CS.liftoff + 2 * i] = s[0]
+        cs[CS.liftoff + 2 * i + 1] = s[1]
+        cs[CS.t_liftoff + i] = t
         _set_target(cs, i, s[0], s[1])
-        cs[CS_T_ARRIVE + i] = t
-        cs[CS_FEET + 3 * i] = s[0]
-        cs[CS_FEET + 3 * i + 1] = s[1]
-        cs[CS_FEET + 3 * i + 2] = cp[CP_Z_FLOOR]
+        cs[CS.t_arrive + i] = t
+        cs[CS.feet + 3 * i] = s[0]
+        cs[CS.feet + 3 * i + 1] = s[1]
+        cs[CS.feet + 3 * i + 2] = cp[CP.z_floor]
 
 
 @jit_inline
@@ -266,30 +247,30 @@ def controller_tick(
     re-plan (Sec. III-F), update both foot targets and swing references. In stance: the swing
     reference of the other foot. Returns 0, or the planner's status code of a failed re-plan.
     """
-    cs[CS_TICK] = t
-    cs[CS_TICK + 1] = nom_x
-    cs[CS_TICK + 2] = nom_y
-    cs[CS_TICK + 3] = vx
-    cs[CS_TICK + 4] = vy
-    cs[CS_TICK + 5] = phi
-    cs[CS_TICK + 6] = yaw
-    leg = int(cs[CS_LEG])
+    cs[CS.tick] = t
+    cs[CS.tick + 1] = nom_x
+    cs[CS.tick + 2] = nom_y
+    cs[CS.tick + 3] = vx
+    cs[CS.tick + 4] = vy
+    cs[CS.tick + 5] = phi
+    cs[CS.tick + 6] = yaw
+    leg = int(cs[CS.leg])
     other = 1 - leg
-    if cs[CS_PHASE] == STANCE:
-        _swing(cs, other, t, cp[CP_Z_FLOOR])
+    if cs[CS.phase] == STANCE:
+        _swing(cs, other, t, cp[CP.z_floor])
         stance_feedback(cs, cp, s)
         return 0
     for i in range(3):
-        cs[CS_FB + i] = 0.0
+        cs[CS.fb + i] = 0.0
     status = _preview(cs, cp, t, s, False, nom_x, nom_y, vx, vy, phi, yaw)
     if status != 0:
         return status
-    _set_target(cs, leg, cs[CS_PV + PV_FOOT1], cs[CS_PV + PV_FOOT1 + 1])
-    cs[CS_T_ARRIVE + leg] = t + cs[CS_PV + PV_DT_TD1]
-    _set_target(cs, other, cs[CS_PV + PV_FOOT2], cs[CS_PV + PV_FOOT2 + 1])
-    cs[CS_T_ARRIVE + other] = cs[CS_PV + PV_T_TD2]
+    _set_target(cs, leg, cs[CS.pv + PV.foot1], cs[CS.pv + PV.foot1 + 1])
+    cs[CS.t_arrive + leg] = t + cs[CS.pv + PV.dt_td1]
+    _set_target(cs, other, cs[CS.pv + PV.foot2], cs[CS.pv + PV.foot2 + 1])
+    cs[CS.t_arrive + other] = cs[CS.pv + PV.t_td2]
     for i in range(2):
-        _swing(cs, i, t, cp[CP_Z_FLOOR])
+        _swing(cs, i, t, cp[CP.z_floor])
     return 0
 
 
@@ -301,13 +282,13 @@ def guard_height(cs: np.ndarray, cp: np.ndarray, s: np.ndarray) -> float:
     ``z_floor + dz_TD,des`` with the ``"desired"`` guard. Stored for
     :func:`controller_touchdown`.
     """
-    zf = cp[CP_Z_FLOOR]
-    if cp[CP_GUARD_DESIRED] != 0.0:  # Sec. III-A read literally
-        z_td = zf + cp[CP_DZ_TD]
+    zf = cp[CP.z_floor]
+    if cp[CP.guard_desired] != 0.0:  # Sec. III-A read literally
+        z_td = zf + cp[CP.dz_td]
     else:  # under the effective gravity g - f_hat_z / m (g in the paper)
-        ge = cp[CP_G] - cs[CS_FHAT + 2] / cp[CP_M]
-        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], ge)
-    cs[CS_Z_GUARD] = z_td
+        ge = cp[CP.g] - cs[CS.fhat + 2] / cp[CP.m]
+        z_td = zf + touchdown_height(s[2], s[5], zf, cp[CP.dz_td], cp[CP.d_min], ge)
+    cs[CS.z_guard] = z_td
     return z_td
 
 
@@ -320,33 +301,33 @@ def controller_touchdown(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray
     stance timer. Returns 0, or :data:`~runlab.bid.planner.TOUCHDOWN_BELOW_FLOOR` if the
     guard's touchdown height was not above the floor, or the planner's status code.
     """
-    zf = cp[CP_Z_FLOOR]
-    if not cs[CS_Z_GUARD] > zf:
+    zf = cp[CP.z_floor]
+    if not cs[CS.z_guard] > zf:
         return TOUCHDOWN_BELOW_FLOOR
-    tick = cs[CS_TICK : CS_TICK + 7]
+    tick = cs[CS.tick : CS.tick + 7]
     kk = t - tick[0]
     status = _preview(cs, cp, t, s, True, tick[1] + tick[3] * kk, tick[2] + tick[4] * kk,
                       tick[3], tick[4], tick[5] + tick[6] * kk, tick[6])  # fmt: skip
     if status != 0:
         return status
     for i in range(5):
-        cs[CS_PLAN + i] = cs[CS_PV + PV_PZ1 + i]
+        cs[CS.plan + i] = cs[CS.pv + PV.pz1 + i]
     for i in range(6):
-        cs[CS_PLAN + 5 + i] = cs[CS_PV + PV_PX1 + i]
-        cs[CS_PLAN + 11 + i] = cs[CS_PV + PV_PY1 + i]
-    leg = int(cs[CS_LEG])
+        cs[CS.plan + 5 + i] = cs[CS.pv + PV.px1 + i]
+        cs[CS.plan + 11 + i] = cs[CS.pv + PV.py1 + i]
+    leg = int(cs[CS.leg])
     other = 1 - leg
-    cs[CS_FOOT] = cs[CS_PV + PV_FOOT1]
-    cs[CS_FOOT + 1] = cs[CS_PV + PV_FOOT1 + 1]
-    cs[CS_FOOT + 2] = zf
-    _set_target(cs, leg, cs[CS_FOOT], cs[CS_FOOT + 1])
-    _set_target(cs, other, cs[CS_PV + PV_FOOT2], cs[CS_PV + PV_FOOT2 + 1])
-    cs[CS_T_ARRIVE + other] = cs[CS_PV + PV_T_TD2]
+    cs[CS.foot] = cs[CS.pv + PV.foot1]
+    cs[CS.foot + 1] = cs[CS.pv + PV.foot1 + 1]
+    cs[CS.foot + 2] = zf
+    _set_target(cs, leg, cs[CS.foot], cs[CS.foot + 1])
+    _set_target(cs, other, cs[CS.pv + PV.foot2], cs[CS.pv + PV.foot2 + 1])
+    cs[CS.t_arrive + other] = cs[CS.pv + PV.t_td2]
     for j in range(3):
-        cs[CS_FEET + 3 * leg + j] = cs[CS_FOOT + j]
-    cs[CS_PHASE] = STANCE
-    cs[CS_TS] = 0.0
-    cs[CS_T_TD] = t
+        cs[CS.feet + 3 * leg + j] = cs[CS.foot + j]
+    cs[CS.phase] = STANCE
+    cs[CS.ts] = 0.0
+    cs[CS.t_td] = t
     return 0
 
 
@@ -357,8 +338,8 @@ def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bo
     At ``t_s >= T_s`` (to 1e-12 s) take off: the stance foot becomes the swing foot, lifted
     off at ``t``, and the other leg is next. Returns whether it took off.
     """
-    cs[CS_TS] += h
-    if not cs[CS_TS] >= cp[CP_T_S] - 1e-12:
+    cs[CS.ts] += h
+    if not cs[CS.ts] >= cp[CP.t_s] - 1e-12:
         return False
     controller_liftoff(cs, t)
     return True
@@ -368,12 +349,12 @@ def controller_advance(cs: np.ndarray, cp: np.ndarray, t: float, h: float) -> bo
 def controller_liftoff(cs: np.ndarray, t: float) -> None:
     """Take off at time ``t`` [s]: the stance foot becomes the swing foot, lifted off at
     ``t``, and the other leg is next."""
-    leg = int(cs[CS_LEG])
-    cs[CS_LIFTOFF + 2 * leg] = cs[CS_FOOT]
-    cs[CS_LIFTOFF + 2 * leg + 1] = cs[CS_FOOT + 1]
-    cs[CS_T_LIFTOFF + leg] = t
-    cs[CS_LEG] = 1 - leg
-    cs[CS_PHASE] = FLIGHT
+    leg = int(cs[CS.leg])
+    cs[CS.liftoff + 2 * leg] = cs[CS.foot]
+    cs[CS.liftoff + 2 * leg + 1] = cs[CS.foot + 1]
+    cs[CS.t_liftoff + leg] = t
+    cs[CS.leg] = 1 - leg
+    cs[CS.phase] = FLIGHT
 
 
 # ------------------------------------------------------------------ Python interface
@@ -515,7 +496,7 @@ class BIDController:
         self.dt = dt
         self.touchdown_guard = touchdown_guard
         self.cp = controller_params(p, touchdown_guard, stance_gains)
-        self.cs = np.zeros(CS_SIZE)
+        self.cs = np.zeros(CS.size)
         self._started = False
 
     # -------------------------------------------------------------- events and commands
@@ -649,10 +630,10 @@ class BIDController:
         return bool(controller_advance(self.cs, self.cp, float(t), float(h)))
 
     # -------------------------------------------------------------- state
-    phase = _Entry(CS_PHASE, int, "``FLIGHT`` (0) or ``STANCE`` (1).")
-    leg = _Entry(CS_LEG, int, "Stance leg in stance, next stance leg in flight (0 left, 1 right).")
-    stance_time = _Entry(CS_TS, float, "Stance timer ``t_s`` [s] (0 at touchdown).")
-    touchdown_time = _Entry(CS_T_TD, float, "Time of the last touchdown [s] (0 before the first).")
+    phase = _Entry(CS.phase, int, "``FLIGHT`` (0) or ``STANCE`` (1).")
+    leg = _Entry(CS.leg, int, "Stance leg in stance, next stance leg in flight (0 left, 1 right).")
+    stance_time = _Entry(CS.ts, float, "Stance timer ``t_s`` [s] (0 at touchdown).")
+    touchdown_time = _Entry(CS.t_td, float, "Time of the last touchdown [s] (0 before the first).")
 
     @property
     def mode(self) -> int:
@@ -663,37 +644,37 @@ class BIDController:
     @property
     def stance_time_left(self) -> float:
         """``T_s - t_s`` [s]: the longest stance step that does not pass take-off."""
-        return float(self.cp[CP_T_S] - self.cs[CS_TS])
+        return float(self.cp[CP.t_s] - self.cs[CS.ts])
 
     @property
     def foot(self) -> np.ndarray:
         """Stance foot (3,) [m] of the current (or last) stance."""
-        return self.cs[CS_FOOT : CS_FOOT + 3].copy()
+        return self.cs[CS.foot : CS.foot + 3].copy()
 
     @property
     def plan(self) -> np.ndarray:
         """Stance plan (17,): ``pz`` (5), ``px`` (6), ``py`` (6), ascending powers of ``t_s``."""
-        return self.cs[CS_PLAN : CS_PLAN + 17].copy()
+        return self.cs[CS.plan : CS.plan + 17].copy()
 
     @property
     def preview(self) -> Preview:
         """The latest two-stance preview (at the last flight tick or touchdown)."""
-        return Preview.from_array(self.cs[CS_PV : CS_PV + PV_SIZE])
+        return Preview.from_array(self.cs[CS.pv : CS.pv + PV.size])
 
     @property
     def feet(self) -> np.ndarray:
         """Foot positions (2, 3) [m]."""
-        return self.cs[CS_FEET : CS_FEET + 6].reshape(2, 3).copy()
+        return self.cs[CS.feet : CS.feet + 6].reshape(2, 3).copy()
 
     @property
     def foot_targets(self) -> np.ndarray:
         """Foot targets (2, 2) [m] of both legs."""
-        return self.cs[CS_TARGET : CS_TARGET + 4].reshape(2, 2).copy()
+        return self.cs[CS.target : CS.target + 4].reshape(2, 2).copy()
 
     @property
     def nominal(self) -> tuple[float, float, float]:
         """Joystick's nominal CoM ``(x, y)`` [m] and heading [rad] at the last tick."""
-        tick = self.cs[CS_TICK : CS_TICK + 7]
+        tick = self.cs[CS.tick : CS.tick + 7]
         return float(tick[1]), float(tick[2]), float(tick[5])
 
     def _require_started(self) -> None:

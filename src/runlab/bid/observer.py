@@ -21,37 +21,36 @@ from __future__ import annotations
 import numpy as np
 
 from runlab._jit import jit_inline
+from runlab.layout import layout
 
 # Layout of the observer state ``ob`` (a flat array, so that a compiled loop carries it).
-OB_STARTED = 0  # 1 once the first sample set p_0
-OB_P0 = 1  # 3: the first measured momentum p_0 [N s]
-OB_INTEGRAL = 4  # 3: I_k [N s]
-OB_F_HAT = 7  # 3: the estimate f_hat_k [N]
-OB_SIZE = 10
+#: The observer's state: 1 once the first sample set p_0; the first measured momentum p_0
+#: [N s]; the integral I_k [N s]; the estimate f_hat_k [N].
+OB = layout("Observer", started=1, p0=3, integral=3, f_hat=3)
 
 
 @jit_inline
 def observer_update(ob: np.ndarray, m: float, g: float, tau: float, dt: float, vx: float,
                     vy: float, vz: float, impulse: np.ndarray) -> None:  # fmt: skip
-    """One tick of the momentum observer in place on ``ob`` (layout ``OB_*``): the measured
+    """One tick of the momentum observer in place on ``ob`` (layout :data:`OB`): the measured
     velocity ``(vx, vy, vz)`` [m/s] and the commanded leg-force impulse (3,) [N s] over the
     last tick; ``m`` [kg], ``g`` [m/s^2], ``tau``, ``dt`` [s]. The first sample sets ``p_0``."""
     px = m * vx
     py = m * vy
     pz = m * vz
-    if ob[OB_STARTED] == 0.0:
-        ob[OB_STARTED] = 1.0
-        ob[OB_P0] = px
-        ob[OB_P0 + 1] = py
-        ob[OB_P0 + 2] = pz
+    if ob[OB.started] == 0.0:
+        ob[OB.started] = 1.0
+        ob[OB.p0] = px
+        ob[OB.p0 + 1] = py
+        ob[OB.p0 + 2] = pz
         return
     w = m * g  # the weight, along z only
-    ob[OB_INTEGRAL] += impulse[0] - 0.0 * dt + ob[OB_F_HAT] * dt
-    ob[OB_INTEGRAL + 1] += impulse[1] - 0.0 * dt + ob[OB_F_HAT + 1] * dt
-    ob[OB_INTEGRAL + 2] += impulse[2] - w * dt + ob[OB_F_HAT + 2] * dt
-    ob[OB_F_HAT] = (px - ob[OB_P0] - ob[OB_INTEGRAL]) / tau
-    ob[OB_F_HAT + 1] = (py - ob[OB_P0 + 1] - ob[OB_INTEGRAL + 1]) / tau
-    ob[OB_F_HAT + 2] = (pz - ob[OB_P0 + 2] - ob[OB_INTEGRAL + 2]) / tau
+    ob[OB.integral] += impulse[0] - 0.0 * dt + ob[OB.f_hat] * dt
+    ob[OB.integral + 1] += impulse[1] - 0.0 * dt + ob[OB.f_hat + 1] * dt
+    ob[OB.integral + 2] += impulse[2] - w * dt + ob[OB.f_hat + 2] * dt
+    ob[OB.f_hat] = (px - ob[OB.p0] - ob[OB.integral]) / tau
+    ob[OB.f_hat + 1] = (py - ob[OB.p0 + 1] - ob[OB.integral + 1]) / tau
+    ob[OB.f_hat + 2] = (pz - ob[OB.p0 + 2] - ob[OB.integral + 2]) / tau
 
 
 @jit_inline
@@ -89,12 +88,12 @@ class MomentumObserver:
                  seed: int = 0) -> None:  # fmt: skip
         self.m, self.g, self.tau, self.dt, self.noise = m, g, tau, dt, noise
         self.rng = np.random.default_rng(seed)
-        self.ob = np.zeros(OB_SIZE)
+        self.ob = np.zeros(OB.size)
 
     @property
     def f_hat(self) -> np.ndarray:
         """The estimate [N] (3,)."""
-        return self.ob[OB_F_HAT : OB_F_HAT + 3].copy()
+        return self.ob[OB.f_hat : OB.f_hat + 3].copy()
 
     def measure(self, v: np.ndarray) -> np.ndarray:
         """One velocity sample [m/s] of the true ``v`` (3,), with the sensor's noise."""

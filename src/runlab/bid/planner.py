@@ -11,7 +11,7 @@ The desired TD2 and TD3 CoM positions come from the joystick (Sec. III-G,
 input to the previewed touchdown times, and offset by ``dx_com_TD`` to the side of the
 stance leg (left ``+1``, right ``-1``, alternating).
 
-The kernel :func:`preview_kernel` writes its result into a flat array (layout ``PV_*``), so
+The kernel :func:`preview_kernel` writes its result into a flat array (layout :data:`PV`), so
 that the closed loop can call it from compiled code; :func:`plan_preview` wraps it in a
 :class:`Preview`.
 """
@@ -30,28 +30,16 @@ from runlab.bid.horizontal import chi_takeoff, horizontal_coefficients
 from runlab.bid.params import BIDParams
 from runlab.bid.vertical import _finite, takeoff_state, vertical_coefficients
 from runlab.errors import InvalidParameter
+from runlab.layout import layout
 
 # Layout of the preview array.
-PV_STATUS = 0
-PV_DT_TD1 = 1
-PV_X_TD1 = 2  # 3: CoM at TD1
-PV_V_TD1 = 5  # 3
-PV_PZ1 = 8  # 5
-PV_PX1 = 13  # 6
-PV_PY1 = 19  # 6
-PV_TF1 = 25
-PV_PZ2 = 26  # 5
-PV_PX2 = 31  # 6
-PV_PY2 = 37  # 6
-PV_TF2 = 43
-PV_FOOT1 = 44  # 2
-PV_FOOT2 = 46  # 2
-PV_TARGET2 = 48  # 2: desired CoM at TD2
-PV_TARGET3 = 50  # 2
-PV_T_TD2 = 52
-PV_T_TD3 = 53
-PV_RMS1 = 54  # 2: RMS CMP deviation of stance 1 in x, y
-PV_SIZE = 56
+#: The preview's output ``pv``: status; time to TD1 [s]; CoM position and velocity at TD1;
+#: stance 1's plan (pz 5, px 6, py 6) and the flight after it; stance 2's plan and flight;
+#: the feet of stances 1 and 2 (x, y) [m]; the desired CoM at TD2 and TD3 (x, y) [m]; the
+#: times of TD2 and TD3 [s]; stance 1's RMS CMP deviation in x, y [m].
+PV = layout("Preview", status=1, dt_td1=1, x_td1=3, v_td1=3, pz1=5, px1=6, py1=6, tf1=1,
+            pz2=5, px2=6, py2=6, tf2=1, foot1=2, foot2=2, target2=2, target3=2, t_td2=1,
+            t_td3=1, rms1=2)  # fmt: skip
 
 #: Status codes of the kernels (also the failure reasons of the closed loop).
 OK = 0
@@ -155,7 +143,7 @@ def sway_target(px, py, vx, vy, phi, yaw, dt, side, sway):
 @jit_inline
 def _failed(pv, status):
     """Mark the preview ``pv`` failed with ``status``; return the status."""
-    pv[PV_STATUS] = status
+    pv[PV.status] = status
     return status
 
 
@@ -219,20 +207,20 @@ def preview_general(s, cmd, gp, floors, acc, tgt, pv):
         z1, dt1, vz1 = predict_touchdown(z, vz, zf1, dz_TD, d_min, ge)
         if not z1 > zf1:
             return _failed(pv, TOUCHDOWN_BELOW_FLOOR)
-    pv[PV_DT_TD1] = dt1
+    pv[PV.dt_td1] = dt1
     x1 = x + vx * dt1 + 0.5 * ax * dt1 * dt1
     y1 = y + vy * dt1 + 0.5 * ay * dt1 * dt1
     vx1 = vx + ax * dt1
     vy1 = vy + ay * dt1
-    pv[PV_X_TD1] = x1
-    pv[PV_X_TD1 + 1] = y1
-    pv[PV_X_TD1 + 2] = z1
-    pv[PV_V_TD1] = vx1
-    pv[PV_V_TD1 + 1] = vy1
-    pv[PV_V_TD1 + 2] = vz1
+    pv[PV.x_td1] = x1
+    pv[PV.x_td1 + 1] = y1
+    pv[PV.x_td1 + 2] = z1
+    pv[PV.v_td1] = vx1
+    pv[PV.v_td1 + 1] = vy1
+    pv[PV.v_td1 + 2] = vz1
     # Stance 1, vertical, and the flight to TD2; then stance 2 and the flight to TD3.
-    pz1 = pv[PV_PZ1 : PV_PZ1 + 5]
-    pz2 = pv[PV_PZ2 : PV_PZ2 + 5]
+    pz1 = pv[PV.pz1 : PV.pz1 + 5]
+    pz2 = pv[PV.pz2 : PV.pz2 + 5]
     # A flight's apex is dz_apex above the higher of its two floors: onto a platform above
     # the one it lands on, off one above the one it leaves (an apex below take-off has no
     # plan).
@@ -240,16 +228,16 @@ def preview_general(s, cmd, gp, floors, acc, tgt, pv):
                                            dz_TD, d_min, pz1)  # fmt: skip
     if not ok:
         return _failed(pv, INFEASIBLE_VERTICAL)
-    pv[PV_TF1] = tf1
+    pv[PV.tf1] = tf1
     ok, _, tf2, _ = _stance_then_flight(T_s, ge, z2, vz2, max(zf2, zf3) + dz_apex, zf3, dz_TD,
                                         d_min, pz2)  # fmt: skip
     if not ok:
         return _failed(pv, INFEASIBLE_VERTICAL)
-    pv[PV_TF2] = tf2
+    pv[PV.tf2] = tf2
     d2 = dt1 + T_s + tf1
     d3 = d2 + T_s + tf2
-    pv[PV_T_TD2] = t_now + d2
-    pv[PV_T_TD3] = t_now + d3
+    pv[PV.t_td2] = t_now + d2
+    pv[PV.t_td3] = t_now + d3
     if tgt.explicit:
         tx2, ty2, tx3, ty3 = tgt.x2, tgt.y2, tgt.x3, tgt.y3
     else:  # joystick targets at TD2 and TD3 (Sec. III-G)
@@ -269,20 +257,20 @@ def retarget(pv, gp, floors, acc, tx2, ty2, tx3, ty3):
     ``acc``. Returns the status."""
     T_s, n, zf1, zf2, ax, ay = gp.T_s, gp.n, floors.z1, floors.z2, acc.x, acc.y
     ge = gp.g - acc.z
-    pv[PV_TARGET2] = tx2
-    pv[PV_TARGET2 + 1] = ty2
-    pv[PV_TARGET3] = tx3
-    pv[PV_TARGET3 + 1] = ty3
+    pv[PV.target2] = tx2
+    pv[PV.target2 + 1] = ty2
+    pv[PV.target3] = tx3
+    pv[PV.target3 + 1] = ty3
     # Horizontal plans of both stances (Eqs. 18-27); foot targets = mean CMPs (Sec. III-E).
-    px1 = pv[PV_PX1 : PV_PX1 + 6]
-    py1 = pv[PV_PY1 : PV_PY1 + 6]
-    px2 = pv[PV_PX2 : PV_PX2 + 6]
-    py2 = pv[PV_PY2 : PV_PY2 + 6]
-    tf1 = pv[PV_TF1]
-    tf2 = pv[PV_TF2]
-    pz1 = pv[PV_PZ1 : PV_PZ1 + 5]
-    pz2 = pv[PV_PZ2 : PV_PZ2 + 5]
-    x1, y1, vx1, vy1 = pv[PV_X_TD1], pv[PV_X_TD1 + 1], pv[PV_V_TD1], pv[PV_V_TD1 + 1]
+    px1 = pv[PV.px1 : PV.px1 + 6]
+    py1 = pv[PV.py1 : PV.py1 + 6]
+    px2 = pv[PV.px2 : PV.px2 + 6]
+    py2 = pv[PV.py2 : PV.py2 + 6]
+    tf1 = pv[PV.tf1]
+    tf2 = pv[PV.tf2]
+    pz1 = pv[PV.pz1 : PV.pz1 + 5]
+    pz2 = pv[PV.pz2 : PV.pz2 + 5]
+    x1, y1, vx1, vy1 = pv[PV.x_td1], pv[PV.x_td1 + 1], pv[PV.v_td1], pv[PV.v_td1 + 1]
     s, fx1, rx = horizontal_coefficients(T_s, tf1, x1, vx1, tx2, pz1, zf1, ge, ax, n, px1)
     if s:
         return _failed(pv, s)
@@ -295,13 +283,13 @@ def retarget(pv, gp, floors, acc, tx2, ty2, tx3, ty3):
                                          n, py2)  # fmt: skip
     if s2:
         return _failed(pv, s2)
-    pv[PV_FOOT1] = fx1
-    pv[PV_FOOT1 + 1] = fy1
-    pv[PV_FOOT2] = fx2
-    pv[PV_FOOT2 + 1] = fy2
-    pv[PV_RMS1] = rx
-    pv[PV_RMS1 + 1] = ry
-    pv[PV_STATUS] = OK
+    pv[PV.foot1] = fx1
+    pv[PV.foot1 + 1] = fy1
+    pv[PV.foot2] = fx2
+    pv[PV.foot2 + 1] = fy2
+    pv[PV.rms1] = rx
+    pv[PV.rms1 + 1] = ry
+    pv[PV.status] = OK
     return OK
 
 
@@ -346,10 +334,10 @@ class Preview:
         """Unpack the kernel's flat array."""
         sl = lambda a, k: pv[a : a + k].copy()  # noqa: E731
         return cls(
-            float(pv[PV_DT_TD1]), sl(PV_X_TD1, 3), sl(PV_V_TD1, 3), sl(PV_PZ1, 5),
-            sl(PV_PX1, 6), sl(PV_PY1, 6), float(pv[PV_TF1]), sl(PV_PZ2, 5), sl(PV_PX2, 6),
-            sl(PV_PY2, 6), float(pv[PV_TF2]), sl(PV_FOOT1, 2), sl(PV_FOOT2, 2),
-            sl(PV_TARGET2, 2), sl(PV_TARGET3, 2),
+            float(pv[PV.dt_td1]), sl(PV.x_td1, 3), sl(PV.v_td1, 3), sl(PV.pz1, 5),
+            sl(PV.px1, 6), sl(PV.py1, 6), float(pv[PV.tf1]), sl(PV.pz2, 5), sl(PV.px2, 6),
+            sl(PV.py2, 6), float(pv[PV.tf2]), sl(PV.foot1, 2), sl(PV.foot2, 2),
+            sl(PV.target2, 2), sl(PV.target3, 2),
         )  # fmt: skip
 
 
@@ -400,7 +388,7 @@ def plan_preview(
            for i, v in enumerate(_sequence("joystick", joystick, 3))]  # fmt: skip
     if side not in (1, -1):
         raise InvalidParameter("side", side, "+1 (left) or -1 (right)")
-    pv = np.zeros(PV_SIZE)
+    pv = np.zeros(PV.size)
     # plain tuples in the records' order (CoMState, Command, Gait): typed faster per call
     status = preview_kernel(
         (0.0, *pos, *vel, bool(at_touchdown)),

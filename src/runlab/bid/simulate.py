@@ -33,7 +33,7 @@ from runlab.bid.controller import (
     BIDController,
 )
 from runlab.bid.ground import ground_table
-from runlab.bid.observer import OB_SIZE
+from runlab.bid.observer import OB
 from runlab.bid.params import BIDParams
 from runlab.bid.planner import STATUS_MESSAGES, STATUS_REASONS
 from runlab.bid.plant import (
@@ -43,25 +43,9 @@ from runlab.bid.plant import (
 from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
 from runlab.bid.records import (
-    R_CMP,
-    R_FAPP,
-    R_FCMD,
-    R_FEET,
-    R_LEG,
-    R_PHASE,
-    R_STATE,
-    R_TARGETS,
-    ST_FOOT,
-    ST_LEG,
-    ST_MAXLEG,
-    ST_PLAN,
-    ST_SIZE,
-    ST_T_TD,
-    ST_T_TO,
-    ST_TARGET2,
-    ST_TD,
-    ST_TO,
+    ST,
     PlantParams,
+    R,
     Series,
     tick_records,
 )
@@ -94,7 +78,7 @@ class WorldInputs(NamedTuple):
     Attributes
     ----------
     observer : numpy.ndarray
-        State (``runlab.bid.observer.OB_*``) of the momentum observer.
+        State (:data:`runlab.bid.observer.OB`) of the momentum observer.
     observer_tau : float
         Its time constant [s]; 0: no observer (``f_hat`` stays zero).
     noise : numpy.ndarray
@@ -121,7 +105,7 @@ class WorldInputs(NamedTuple):
 
 def paper_inputs() -> WorldInputs:
     """The inputs of the paper's BID: no observer, no limits, no stop."""
-    return WorldInputs(np.zeros(OB_SIZE), 0.0, np.zeros((0, 3)), NO_LIMITS, 0, False)
+    return WorldInputs(np.zeros(OB.size), 0.0, np.zeros((0, 3)), NO_LIMITS, 0, False)
 
 
 @dataclass
@@ -248,11 +232,11 @@ class LoopOutput:
     t, nom, phi, cmd, fext : ndarray
         Tick times [s], the joystick's nominal CoM (N, 2) [m] and heading [rad], its input
         (N, 3) and the external force (N, 3) [N], all ticks of the duration.
-    rec : (K, R_SIZE) ndarray
-        Per recorded tick (columns ``R_*``).
-    st : (M, ST_SIZE) ndarray
-        Per touchdown (columns ``ST_*``, and the world's ``ST_FLOOR``, ``ST_KIND`` of
-        :mod:`runlab.bid.world_loop`); the first ``stances`` rows are complete.
+    rec : (K, R.size) ndarray
+        Per recorded tick (columns :data:`~runlab.bid.records.R`).
+    st : (M, ST.size) ndarray
+        Per touchdown (columns :data:`~runlab.bid.records.ST`); the first ``stances`` rows
+        are complete.
     stances : int
         Completed stances.
     in_stance : bool
@@ -302,7 +286,7 @@ def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, 
     fext = sample_force(external_force, t)
     ms = int(duration / p.T_s) + 4
     rec = tick_records(n)
-    st = np.zeros((ms, ST_SIZE))
+    st = np.zeros((ms, ST.size))
     tds = np.zeros((ms + 1, TD.size))
     ap = np.zeros((ms + 2, 4))
     counts = np.zeros(len(EV), np.int64)
@@ -321,7 +305,7 @@ def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, 
         Mode(True, world.record_aim, world.max_stances),
         Records(rec, st, tds, ap, counts, fail_state, detail))  # fmt: skip
     wall = time.perf_counter() - t0
-    nc = ns - int(ns > 0 and st[ns - 1, ST_T_TO] == 0.0)  # the last stance took off or not
+    nc = ns - int(ns > 0 and st[ns - 1, ST.t_to] == 0.0)  # the last stance took off or not
     return LoopOutput(t, nom, phi, cmd, fext, rec[:kk], st, nc, ctrl.phase == STANCE, ap[:na],
                       counts, status, t_fail, bad, s, wall, tds[:ntd])  # fmt: skip
 
@@ -403,10 +387,10 @@ def stance_table(st: np.ndarray, ns: int) -> dict:
     """The per-stance dict of a :class:`BIDRun` from the first ``ns`` rows of ``st``."""
     stcol = lambda a, w: np.ascontiguousarray(st[:ns, a : a + w])  # noqa: E731
     return {
-        "t_td": st[:ns, ST_T_TD].copy(), "leg": st[:ns, ST_LEG].astype(np.int8),
-        "foot": stcol(ST_FOOT, 3), "plan": stcol(ST_PLAN, 17), "td_state": stcol(ST_TD, 6),
-        "to_state": stcol(ST_TO, 6), "t_to": st[:ns, ST_T_TO].copy(),
-        "target2": stcol(ST_TARGET2, 2), "max_leg_length": st[:ns, ST_MAXLEG].copy(),
+        "t_td": st[:ns, ST.t_td].copy(), "leg": st[:ns, ST.leg].astype(np.int8),
+        "foot": stcol(ST.foot, 3), "plan": stcol(ST.plan, 17), "td_state": stcol(ST.td, 6),
+        "to_state": stcol(ST.to, 6), "t_to": st[:ns, ST.t_to].copy(),
+        "target2": stcol(ST.target2, 2), "max_leg_length": st[:ns, ST.maxleg].copy(),
     }  # fmt: skip
 
 
@@ -416,11 +400,11 @@ def loop_series(p: BIDParams, dt: float, out: LoopOutput) -> dict:
     kk = rec.shape[0]
     col = lambda a, w: rec[:, a : a + w]  # noqa: E731
     return dict(
-        params=p, dt=dt, t=out.t[:kk], pos=col(R_STATE, 3), vel=col(R_STATE + 3, 3),
-        phase=rec[:, R_PHASE].astype(np.int8), leg=rec[:, R_LEG].astype(np.int8),
-        feet=col(R_FEET, 6).reshape(kk, 2, 3), foot_targets=col(R_TARGETS, 4).reshape(kk, 2, 2),
-        force_cmd=col(R_FCMD, 3), force_leg=col(R_FAPP, 3), force_ext=out.fext[:kk],
-        cmp=col(R_CMP, 2), ref_pos=out.nom[:kk], ref_heading=out.phi[:kk],
+        params=p, dt=dt, t=out.t[:kk], pos=col(R.state, 3), vel=col(R.state + 3, 3),
+        phase=rec[:, R.phase].astype(np.int8), leg=rec[:, R.leg].astype(np.int8),
+        feet=col(R.feet, 6).reshape(kk, 2, 3), foot_targets=col(R.targets, 4).reshape(kk, 2, 2),
+        force_cmd=col(R.fcmd, 3), force_leg=col(R.fapp, 3), force_ext=out.fext[:kk],
+        cmp=col(R.cmp, 2), ref_pos=out.nom[:kk], ref_heading=out.phi[:kk],
         joystick=out.cmd[:kk], stances=stance_table(out.st, out.stances),
         apexes={"t": out.apexes[:, 0].copy(), "pos": out.apexes[:, 1:4].copy()},
         wall_time_s=out.wall_time_s,

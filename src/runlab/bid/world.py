@@ -65,9 +65,9 @@ from typing import Any
 
 import numpy as np
 
-from runlab.bid.controller import CS_LEG, CS_SIZE, CS_TARGET, BIDController, controller_params
+from runlab.bid.controller import CS, BIDController, controller_params
 from runlab.bid.ground import STONE, GroundTable, ground_table
-from runlab.bid.observer import OB_SIZE
+from runlab.bid.observer import OB
 from runlab.bid.params import BIDParams
 from runlab.bid.plant import (
     NO_LIMITS,
@@ -76,12 +76,9 @@ from runlab.bid.plant import (
 from runlab.bid.plausibility import STATUS_REASONS as PLAUSIBILITY_REASONS
 from runlab.bid.plausibility import Plausibility
 from runlab.bid.records import (
-    R_FHAT,
-    ST_FLOOR,
-    ST_KIND,
-    ST_SIZE,
-    ST_T_TO,
+    ST,
     PlantParams,
+    R,
     Series,
     tick_records,
 )
@@ -349,7 +346,7 @@ def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, 
     loop with the paper's feet (:func:`runlab.bid.simulate.run_loop`); the observer, the
     known force, the stance feedback and the stop after ``max_stances`` its inputs."""
     n = round(duration / dt)
-    world = WorldInputs(np.zeros(OB_SIZE), o.observer_tau, _observer_noise(o, n), NO_LIMITS,
+    world = WorldInputs(np.zeros(OB.size), o.observer_tau, _observer_noise(o, n), NO_LIMITS,
                         max_stances or 0, True)  # fmt: skip
     ctrl = BIDController(p, joystick, first_leg=first_leg, dt=dt,
                          stance_gains=tuple(o.stance_gains))  # fmt: skip
@@ -371,7 +368,7 @@ def _compiled_world(p, o, s, duration, dt, joystick, external_force, first_leg, 
         else:
             failure = fail(out.status, out.t_fail, out.state)
     return WorldRun(**series, stances=stances, failure=failure, options=o,
-                    terrain=Flat(p.z_floor), force_estimate=out.rec[:, R_FHAT : R_FHAT + 3],
+                    terrain=Flat(p.z_floor), force_estimate=out.rec[:, R.fhat : R.fhat + 3],
                     touchdowns=_touchdowns(out.touchdowns), events=counts)  # fmt: skip
 
 
@@ -401,10 +398,10 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     nom, phi = integrate_joystick(cmd, dt, s[:2], 0.0)
     fext = sample_force(external_force, t_grid)
     cp = controller_params(p, "predicted", tuple(o.stance_gains))
-    cs = np.zeros(CS_SIZE)
-    cs[CS_LEG] = first_leg
+    cs = np.zeros(CS.size)
+    cs[CS.leg] = first_leg
     for i in range(2):
-        cs[CS_TARGET + 2 * i : CS_TARGET + 2 * i + 2] = s[:2]
+        cs[CS.target + 2 * i : CS.target + 2 * i + 2] = s[:2]
     wc = np.zeros(WC.size)
     wc[WC.target_z : WC.target_z + 2] = z0
     wc[WC.floor] = p.z_floor
@@ -418,7 +415,7 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     swing_lim = (math.inf, math.inf) if lim is None else (lim.max_length, lim.max_swing_speed)
     ms = int(duration / p.T_s) + 4
     rec = tick_records(n)
-    st = np.zeros((ms, ST_SIZE))
+    st = np.zeros((ms, ST.size))
     tds = np.zeros((ms + 1, TD.size))
     ap = np.zeros((ms, 4))
     counts = np.zeros(len(EV), np.int64)
@@ -430,23 +427,23 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
         PlantParams(float(p.m), float(p.g), float(p.z_floor), bool(p.projection),
                     _limits(lim)), table,
         Swing(bool(o.known), float(o.swing_clearance), swing_lim, ft, ahead, past),
-        Observer(np.zeros(OB_SIZE), float(o.observer_tau), _observer_noise(o, n)),
+        Observer(np.zeros(OB.size), float(o.observer_tau), _observer_noise(o, n)),
         bounds.as_array(), Mode(False, False, max_stances or 0),
         Records(rec, st, tds, ap, counts, fail_state, detail))  # fmt: skip
     wall = time.perf_counter() - t0
-    nc = ns - int(ns > 0 and st[ns - 1, ST_T_TO] == 0.0)  # the last stance took off or not
+    nc = ns - int(ns > 0 and st[ns - 1, ST.t_to] == 0.0)  # the last stance took off or not
     out = LoopOutput(t_grid, nom, phi, cmd, fext, rec[:kk], st, nc, False, ap[:na], counts,
                      status, t_fail, value, fail_state, wall)  # fmt: skip
     series = loop_series(p, dt, out)
-    series["stances"]["floor"] = st[:nc, ST_FLOOR].copy()
-    series["stances"]["kind"] = [KIND_NAMES[int(c)] for c in st[:nc, ST_KIND]]
+    series["stances"]["floor"] = st[:nc, ST.floor].copy()
+    series["stances"]["kind"] = [KIND_NAMES[int(c)] for c in st[:nc, ST.kind]]
     touchdowns = _touchdowns(tds[:ntd])
     events = {name: int(counts[i]) for i, name in enumerate(EV._fields)}
     events["foothold_held"] = int(wc[WC.held])
     failure = _loop_failure(status, t_fail, fail_state, value, detail, bounds, o.stones,
                             int(wc[WC.k]))  # fmt: skip
     return WorldRun(**series, failure=failure,
-                    options=o, terrain=ground, force_estimate=rec[:kk, R_FHAT : R_FHAT + 3],
+                    options=o, terrain=ground, force_estimate=rec[:kk, R.fhat : R.fhat + 3],
                     touchdowns=touchdowns, events=events)  # fmt: skip
 
 

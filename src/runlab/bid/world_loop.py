@@ -36,19 +36,8 @@ import numpy as np
 
 from runlab._jit import jit, jit_inline, python_twin
 from runlab.bid.controller import (
-    CP_G,
-    CP_M,
-    CP_T_S,
-    CS_FB,
-    CS_FEET,
-    CS_FHAT,
-    CS_FOOT,
-    CS_LEG,
-    CS_PHASE,
-    CS_T_ARRIVE,
-    CS_TARGET,
-    CS_TICK,
-    CS_TS,
+    CP,
+    CS,
     STANCE,
     commanded_leg_force,
     controller_advance,
@@ -63,18 +52,12 @@ from runlab.bid.ground import (
     ground_project,
     stone_under,
 )
-from runlab.bid.observer import OB_F_HAT, observe_tick
+from runlab.bid.observer import OB, observe_tick
 from runlab.bid.plant import flight_advance, stance_rk4, touchdown_within
 from runlab.bid.plausibility import plausibility_status
 from runlab.bid.records import (
-    R_FAPP,
-    R_FHAT,
-    R_TARGETS,
-    ST_FLOOR,
-    ST_KIND,
-    ST_MAXLEG,
-    ST_T_TO,
-    ST_TO,
+    ST,
+    R,
     _copy_stance,
     _record_apex,
     _record_leg_force,
@@ -173,9 +156,9 @@ class Observer(NamedTuple):
 
 
 class Records(NamedTuple):
-    """Where the loop records: ticks ``rec`` (``R_*``), stances ``st`` (``ST_*`` and
-    ``ST_FLOOR``, ``ST_KIND``), touchdowns ``tds`` (:data:`TD`), apexes ``ap``, event counts
-    (:data:`EV`), and the state and :data:`DETAIL` of a failure."""
+    """Where the loop records: ticks ``rec`` (:data:`~runlab.bid.records.R`), stances ``st``
+    (:data:`~runlab.bid.records.ST`), touchdowns ``tds`` (:data:`TD`), apexes ``ap``, event
+    counts (:data:`EV`), and the state and :data:`DETAIL` of a failure."""
 
     rec: np.ndarray
     st: np.ndarray
@@ -221,8 +204,8 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
     ob, tau_ob, noise = observer
     paper, record_aim, max_stances = mode
     rec, st, tds, ap, counts, fail_state, detail = out
-    mc = cp[CP_M]
-    gc = cp[CP_G]
+    mc = cp[CP.m]
+    gc = cp[CP.g]
     work = np.zeros((5, 6))
     f_leg = np.zeros((3, 3))  # commanded leg force at the RK4 nodes
     # The stance plan and foot, copied from cs at each touchdown (they change only there):
@@ -246,55 +229,55 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
                          EV.swing_reach_held)  # fmt: skip
             for i in range(2):
                 for j in range(3):
-                    cs[CS_FEET + 3 * i + j] = ft[i, FT.pos + j]
+                    cs[CS.feet + 3 * i + j] = ft[i, FT.pos + j]
         if tau_ob > 0.0:  # the observer samples the velocity at the tick
             observe_tick(ob, s, noise, k, mc, gc, tau_ob, dt, impulse)
             for i in range(3):
-                cs[CS_FHAT + i] = ob[OB_F_HAT + i]
+                cs[CS.fhat + i] = ob[OB.f_hat + i]
         if paper:
             status = controller_tick(cs, cp, t, s, nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1],
                                      phi[k], cmd[k, 2])  # fmt: skip
         else:
-            cs[CS_TICK] = t
-            cs[CS_TICK + 1] = nom[k, 0]
-            cs[CS_TICK + 2] = nom[k, 1]
-            cs[CS_TICK + 3] = cmd[k, 0]
-            cs[CS_TICK + 4] = cmd[k, 1]
-            cs[CS_TICK + 5] = phi[k]
-            cs[CS_TICK + 6] = cmd[k, 2]
+            cs[CS.tick] = t
+            cs[CS.tick + 1] = nom[k, 0]
+            cs[CS.tick + 2] = nom[k, 1]
+            cs[CS.tick + 3] = cmd[k, 0]
+            cs[CS.tick + 4] = cmd[k, 1]
+            cs[CS.tick + 5] = phi[k]
+            cs[CS.tick + 6] = cmd[k, 2]
             status = world_control(cs, wc, cp, t, s, know, ground)
         if status != 0:
             fail_state[:] = s
             return kk, ns, ntd, na, status, t, math.nan
-        stance = cs[CS_PHASE] == STANCE
-        leg = int(cs[CS_LEG])
+        stance = cs[CS.phase] == STANCE
+        leg = int(cs[CS.leg])
         if not stance and not paper:
             for i in range(2):
-                foot_set_target(swing, ground, i, cs[CS_TARGET + 2 * i],
-                                cs[CS_TARGET + 2 * i + 1], wc[WC.target_z + i],
-                                cs[CS_T_ARRIVE + i], dt)  # fmt: skip
+                foot_set_target(swing, ground, i, cs[CS.target + 2 * i],
+                                cs[CS.target + 2 * i + 1], wc[WC.target_z + i],
+                                cs[CS.t_arrive + i], dt)  # fmt: skip
         # The known force and the stance feedback change only at the ticks.
-        fh = (cs[CS_FHAT], cs[CS_FHAT + 1], cs[CS_FHAT + 2])
-        fb = (cs[CS_FB], cs[CS_FB + 1], cs[CS_FB + 2])
+        fh = (cs[CS.fhat], cs[CS.fhat + 1], cs[CS.fhat + 2])
+        fb = (cs[CS.fb], cs[CS.fb + 1], cs[CS.fb + 2])
         # ---- record
         _record_tick(rec, k, s, cs)
         for i in range(3):
-            rec[k, R_FHAT + i] = cs[CS_FHAT + i]
+            rec[k, R.fhat + i] = cs[CS.fhat + i]
         fax = fay = faz = 0.0
         if stance:
             # At a vanishing force the CMP recorded is the limit of the plan's (the paper's),
             # the stance foot's last flight target (the world's records of the paper's
             # feet), or the stance leg's target (swinging feet)
             if paper and record_aim:
-                rec[k, R_TARGETS + 2 * leg] = aim_x
-                rec[k, R_TARGETS + 2 * leg + 1] = aim_y
+                rec[k, R.targets + 2 * leg] = aim_x
+                rec[k, R.targets + 2 * leg + 1] = aim_y
             if not paper:
-                aim_x = cs[CS_TARGET + 2 * leg]
-                aim_y = cs[CS_TARGET + 2 * leg + 1]
-            _record_leg_force(rec, k, s, cs[CS_TS], cp, plan, foot, m, g,
+                aim_x = cs[CS.target + 2 * leg]
+                aim_y = cs[CS.target + 2 * leg + 1]
+            _record_leg_force(rec, k, s, cs[CS.ts], cp, plan, foot, m, g,
                               z_floor if paper else wc[WC.floor], projection, fh, fb, limits,
                               record_aim or not paper, (aim_x, aim_y))  # fmt: skip
-            fax, fay, faz = rec[k, R_FAPP], rec[k, R_FAPP + 1], rec[k, R_FAPP + 2]
+            fax, fay, faz = rec[k, R.fapp], rec[k, R.fapp + 1], rec[k, R.fapp + 2]
         kk = k + 1
         # ---- a stubbed swing foot, an implausible tick
         for i in range(2):
@@ -313,7 +296,7 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
         rx, ry = nom[k, 0], nom[k, 1]
         if stones.shape[0] > 0:  # the plan is the course: the stone of the coming stance
             rx, ry, _, _ = planned_stone(stones, int(wc[WC.k]))
-        status, bad = plausibility_status(s[0], s[1], s[2], cs, CS_FEET, fax, fay, faz, rx, ry,
+        status, bad = plausibility_status(s[0], s[1], s[2], cs, CS.feet, fax, fay, faz, rx, ry,
                                           bounds)  # fmt: skip
         if status != 0:
             fail_state[:] = s
@@ -326,8 +309,8 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
         rem = dt
         tt = t
         while rem > 1e-14:
-            if cs[CS_PHASE] != STANCE:
-                leg = int(cs[CS_LEG])
+            if cs[CS.phase] != STANCE:
+                leg = int(cs[CS.leg])
                 az = fe[2] / m - g
                 kind = KIND.expected
                 if paper:
@@ -366,13 +349,13 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
                     break
                 landed = True
                 if paper:  # the foot put at the plan's mean CMP
-                    aim_x = cs[CS_TARGET + 2 * leg]
-                    aim_y = cs[CS_TARGET + 2 * leg + 1]
+                    aim_x = cs[CS.target + 2 * leg]
+                    aim_y = cs[CS.target + 2 * leg + 1]
                     status = controller_touchdown(cs, cp, tt, s)
                     if status != 0:
                         fail_state[:] = s
                         return kk, ns, ntd, na, status, tt, math.nan
-                    x, y, gz = cs[CS_FOOT], cs[CS_FOOT + 1], cs[CS_FOOT + 2]
+                    x, y, gz = cs[CS.foot], cs[CS.foot + 1], cs[CS.foot + 2]
                     _touchdown_row(tds[ntd], tt, leg, x, y, gz, kind)
                     ntd += 1
                 else:  # the landing foot: a touchdown where it is, or on down with the body
@@ -412,20 +395,20 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
                             fail_state[:] = s
                             return kk, ns, ntd, na, status, tt, math.nan
                         other = 1 - leg
-                        foot_set_target(swing, ground, other, cs[CS_TARGET + 2 * other],
-                                        cs[CS_TARGET + 2 * other + 1], wc[WC.target_z + other],
-                                        cs[CS_T_ARRIVE + other], dt)  # fmt: skip
+                        foot_set_target(swing, ground, other, cs[CS.target + 2 * other],
+                                        cs[CS.target + 2 * other + 1], wc[WC.target_z + other],
+                                        cs[CS.t_arrive + other], dt)  # fmt: skip
                 if landed:  # the stance starts: its record, its plan and foot
                     _copy_stance(cs, plan_buf, foot)
                     r = st[ns]
                     _record_touchdown(r, tt, s, cs)
-                    r[ST_FLOOR] = gz
-                    r[ST_KIND] = kind
-                    r[ST_MAXLEG] = 0.0
+                    r[ST.floor] = gz
+                    r[ST.kind] = kind
+                    r[ST.maxleg] = 0.0
                     ns += 1
             else:
-                ts = cs[CS_TS]
-                h = min(rem, cp[CP_T_S] - ts)
+                ts = cs[CS.ts]
+                h = min(rem, cp[CP.t_s] - ts)
                 for j in range(3):  # nodes ts, ts + 0.5 h, ts + h: (0.5 j) h is exact
                     fx, fy, fz = commanded_leg_force(ts + 0.5 * j * h, pz, px, py, mc, gc, fh,
                                                      fb)  # fmt: skip
@@ -442,14 +425,14 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
                 r = st[ns - 1]
                 d = math.sqrt((s[0] - foot[0]) ** 2 + (s[1] - foot[1]) ** 2
                               + (s[2] - foot[2]) ** 2)  # fmt: skip
-                r[ST_MAXLEG] = max(r[ST_MAXLEG], d)
+                r[ST.maxleg] = max(r[ST.maxleg], d)
                 if controller_advance(cs, cp, tt, h):
                     wc[WC.k] += 1.0
-                    r[ST_T_TO] = tt
+                    r[ST.t_to] = tt
                     for j in range(6):
-                        r[ST_TO + j] = s[j]
+                        r[ST.to + j] = s[j]
                     if not paper:
-                        foot_lift(ft, 1 - int(cs[CS_LEG]), tt)
+                        foot_lift(ft, 1 - int(cs[CS.leg]), tt)
             finite = True
             for i in range(6):
                 finite = finite and math.isfinite(s[i])

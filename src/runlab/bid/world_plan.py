@@ -14,24 +14,8 @@ from __future__ import annotations
 
 from runlab._jit import jit, jit_inline
 from runlab.bid.controller import (
-    CP_D_MIN,
-    CP_DZ_TD,
-    CP_G,
-    CP_KD,
-    CP_KP,
-    CP_M,
-    CS_FB,
-    CS_FEET,
-    CS_FHAT,
-    CS_FOOT,
-    CS_LEG,
-    CS_PHASE,
-    CS_PLAN,
-    CS_PV,
-    CS_T_ARRIVE,
-    CS_TARGET,
-    CS_TICK,
-    CS_TS,
+    CP,
+    CS,
     STANCE,
     feedback_force,
     gait_of,
@@ -39,16 +23,7 @@ from runlab.bid.controller import (
 from runlab.bid.flight import touchdown_height
 from runlab.bid.ground import ground_height, ground_margin, ground_project
 from runlab.bid.planner import (
-    PV_DT_TD1,
-    PV_FOOT1,
-    PV_FOOT2,
-    PV_PX1,
-    PV_PY1,
-    PV_PZ1,
-    PV_SIZE,
-    PV_T_TD2,
-    PV_TARGET2,
-    PV_TARGET3,
+    PV,
     Accel,
     Command,
     CoMState,
@@ -74,20 +49,20 @@ WC = layout("WorldControl", target_z=2, floor=1, belief=1, next_floor=1, has_nex
 def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
     """One preview from ``s`` on the floors ``z1, z2, z3`` (from the last control tick): the
     joystick extrapolated from the last tick at its held input."""
-    m = cp[CP_M]
-    ax = cs[CS_FHAT] / m
-    ay = cs[CS_FHAT + 1] / m
-    az = cs[CS_FHAT + 2] / m
-    t0 = cs[CS_TICK]
+    m = cp[CP.m]
+    ax = cs[CS.fhat] / m
+    ay = cs[CS.fhat + 1] / m
+    az = cs[CS.fhat + 2] / m
+    t0 = cs[CS.tick]
     kk = t - t0
-    nx, ny, vx, vy = cs[CS_TICK + 1], cs[CS_TICK + 2], cs[CS_TICK + 3], cs[CS_TICK + 4]
-    phi, yaw = cs[CS_TICK + 5], cs[CS_TICK + 6]
-    side = 1.0 if cs[CS_LEG] == 0.0 else -1.0
+    nx, ny, vx, vy = cs[CS.tick + 1], cs[CS.tick + 2], cs[CS.tick + 3], cs[CS.tick + 4]
+    phi, yaw = cs[CS.tick + 5], cs[CS.tick + 6]
+    side = 1.0 if cs[CS.leg] == 0.0 else -1.0
     return preview_general(
         CoMState(t, s[0], s[1], s[2], s[3], s[4], s[5], at_td),
         Command(nx + vx * kk, ny + vy * kk, vx, vy, phi + yaw * kk, yaw, side), gait_of(cp),
         Floors(z1, z2, z3), Accel(ax, ay, az), Targets(explicit, tx2, ty2, tx3, ty3),
-        cs[CS_PV : CS_PV + PV_SIZE],
+        cs[CS.pv : CS.pv + PV.size],
     )  # fmt: skip
 
 
@@ -95,9 +70,9 @@ def _run(cs, cp, s, t, at_td, z1, z2, z3, explicit, tx2, ty2, tx3, ty3):
 def _retarget(cs, cp, z1, z2, tx2, ty2, tx3, ty3):
     """The last preview toward explicit CoM targets at TD2 and TD3
     (:func:`runlab.bid.planner.retarget`: its vertical plan kept)."""
-    m = cp[CP_M]
-    return retarget(cs[CS_PV : CS_PV + PV_SIZE], gait_of(cp), Floors(z1, z2, z2),
-                    Accel(cs[CS_FHAT] / m, cs[CS_FHAT + 1] / m, cs[CS_FHAT + 2] / m), tx2, ty2,
+    m = cp[CP.m]
+    return retarget(cs[CS.pv : CS.pv + PV.size], gait_of(cp), Floors(z1, z2, z2),
+                    Accel(cs[CS.fhat] / m, cs[CS.fhat + 1] / m, cs[CS.fhat + 2] / m), tx2, ty2,
                     tx3, ty3)  # fmt: skip
 
 
@@ -111,21 +86,21 @@ def plan_from(cs, cp, s, t, at_td, z1, z2, z3, held, f1x, f1y, stones, k):
     onto = stones.shape[0] > 0
     if status or not (held or onto):
         return status
-    pv = cs[CS_PV : CS_PV + PV_SIZE]
-    b0, b1, b2, b3 = pv[PV_TARGET2], pv[PV_TARGET2 + 1], pv[PV_TARGET3], pv[PV_TARGET3 + 1]
-    f0 = (pv[PV_FOOT1], pv[PV_FOOT1 + 1], pv[PV_FOOT1 + 2], pv[PV_FOOT1 + 3])
+    pv = cs[CS.pv : CS.pv + PV.size]
+    b0, b1, b2, b3 = pv[PV.target2], pv[PV.target2 + 1], pv[PV.target3], pv[PV.target3 + 1]
+    f0 = (pv[PV.foot1], pv[PV.foot1 + 1], pv[PV.foot1 + 2], pv[PV.foot1 + 3])
     # the vertical plan does not depend on the targets: only its horizontal half re-runs
     status = _retarget(cs, cp, z1, z2, b0 + 1.0, b1 + 1.0, b2 + 0.0, b3 + 0.0)
     if status:
         return status
-    d2 = (pv[PV_FOOT1] - f0[0], pv[PV_FOOT1 + 1] - f0[1], pv[PV_FOOT1 + 2] - f0[2],
-          pv[PV_FOOT1 + 3] - f0[3])  # fmt: skip
+    d2 = (pv[PV.foot1] - f0[0], pv[PV.foot1 + 1] - f0[1], pv[PV.foot1 + 2] - f0[2],
+          pv[PV.foot1 + 3] - f0[3])  # fmt: skip
     status = _retarget(cs, cp, z1, z2, b0 + 0.0, b1 + 0.0, b2 + 1.0, b3 + 1.0)
     if status:
         return status
     if onto:
-        d3 = (pv[PV_FOOT1] - f0[0], pv[PV_FOOT1 + 1] - f0[1], pv[PV_FOOT1 + 2] - f0[2],
-              pv[PV_FOOT1 + 3] - f0[3])  # fmt: skip
+        d3 = (pv[PV.foot1] - f0[0], pv[PV.foot1 + 1] - f0[1], pv[PV.foot1 + 2] - f0[2],
+              pv[PV.foot1 + 3] - f0[3])  # fmt: skip
         t2x, t2y, t3x, t3y = stone_targets(stones, k, (b0, b1, b2, b3), f0, d2, d3, held, f1x,
                                            f1y)  # fmt: skip
         return _retarget(cs, cp, z1, z2, t2x, t2y, t3x, t3y)
@@ -145,31 +120,31 @@ def _floors(cs, wc, know, ground):
     if not know:
         b = wc[WC.belief]
         return b, b, b
-    leg = int(cs[CS_LEG])
+    leg = int(cs[CS.leg])
     other = 1 - leg
     if wc[WC.has_next] != 0.0:  # chosen when the last stance was planned, held for the flight
         z1 = wc[WC.next_floor]
     else:
-        z1 = ground_height(edges, heights, stones, cs[CS_TARGET + 2 * leg],
-                           cs[CS_TARGET + 2 * leg + 1])
-    if cs[CS_PHASE] == STANCE:
+        z1 = ground_height(edges, heights, stones, cs[CS.target + 2 * leg],
+                           cs[CS.target + 2 * leg + 1])
+    if cs[CS.phase] == STANCE:
         z1 = wc[WC.floor]
-    return (z1, ground_height(edges, heights, stones, cs[CS_TARGET + 2 * other],
-                              cs[CS_TARGET + 2 * other + 1]),
-            ground_height(edges, heights, stones, cs[CS_PV + PV_TARGET3],
-                          cs[CS_PV + PV_TARGET3 + 1]))  # fmt: skip
+    return (z1, ground_height(edges, heights, stones, cs[CS.target + 2 * other],
+                              cs[CS.target + 2 * other + 1]),
+            ground_height(edges, heights, stones, cs[CS.pv + PV.target3],
+                          cs[CS.pv + PV.target3 + 1]))  # fmt: skip
 
 
 @jit_inline
 def _set_targets(cs, t):
-    leg = int(cs[CS_LEG])
+    leg = int(cs[CS.leg])
     other = 1 - leg
-    cs[CS_TARGET + 2 * leg] = cs[CS_PV + PV_FOOT1]
-    cs[CS_TARGET + 2 * leg + 1] = cs[CS_PV + PV_FOOT1 + 1]
-    cs[CS_TARGET + 2 * other] = cs[CS_PV + PV_FOOT2]
-    cs[CS_TARGET + 2 * other + 1] = cs[CS_PV + PV_FOOT2 + 1]
-    cs[CS_T_ARRIVE + leg] = t + cs[CS_PV + PV_DT_TD1]
-    cs[CS_T_ARRIVE + other] = cs[CS_PV + PV_T_TD2]
+    cs[CS.target + 2 * leg] = cs[CS.pv + PV.foot1]
+    cs[CS.target + 2 * leg + 1] = cs[CS.pv + PV.foot1 + 1]
+    cs[CS.target + 2 * other] = cs[CS.pv + PV.foot2]
+    cs[CS.target + 2 * other + 1] = cs[CS.pv + PV.foot2 + 1]
+    cs[CS.t_arrive + leg] = t + cs[CS.pv + PV.dt_td1]
+    cs[CS.t_arrive + other] = cs[CS.pv + PV.t_td2]
 
 
 @jit
@@ -180,17 +155,17 @@ def world_control(cs, wc, cp, t, s, know, ground):
     onto the stones, the foot target after next on its stone; in stance sample the stance
     feedback. Returns the status."""
     edges, heights, projectable, stones = ground
-    leg = int(cs[CS_LEG])
-    if cs[CS_PHASE] == STANCE:
-        pv = cs[CS_PLAN : CS_PLAN + 17]
-        fx, fy, fz = feedback_force(cs[CS_TS], pv[0:5], pv[5:11], pv[11:17], s, cp[CP_M],
-                                    cp[CP_KP], cp[CP_KD])  # fmt: skip
-        cs[CS_FB] = fx
-        cs[CS_FB + 1] = fy
-        cs[CS_FB + 2] = fz
+    leg = int(cs[CS.leg])
+    if cs[CS.phase] == STANCE:
+        pv = cs[CS.plan : CS.plan + 17]
+        fx, fy, fz = feedback_force(cs[CS.ts], pv[0:5], pv[5:11], pv[11:17], s, cp[CP.m],
+                                    cp[CP.kp], cp[CP.kd])  # fmt: skip
+        cs[CS.fb] = fx
+        cs[CS.fb + 1] = fy
+        cs[CS.fb + 2] = fz
         return 0
     for i in range(3):
-        cs[CS_FB + i] = 0.0
+        cs[CS.fb + i] = 0.0
     z1, z2, z3 = _floors(cs, wc, know, ground)
     if stones.shape[0] > 0:
         status = plan_from(cs, cp, s, t, False, z1, z2, z3, False, 0.0, 0.0, stones,
@@ -212,7 +187,7 @@ def world_control(cs, wc, cp, t, s, know, ground):
             break
         z1, z2, z3 = n1, n2, n3
     if status == 0 and know and projectable:
-        fx, fy = cs[CS_PV + PV_FOOT1], cs[CS_PV + PV_FOOT1 + 1]
+        fx, fy = cs[CS.pv + PV.foot1], cs[CS.pv + PV.foot1 + 1]
         if not (abs(ground_height(edges, heights, stones, fx, fy) - z1) <= 1e-12
                 and ground_margin(edges, fx, fy) >= FLOOR_INSET):  # fmt: skip
             gx, gy = ground_project(edges, heights, fx, fy, z1, FLOOR_INSET)
@@ -233,9 +208,9 @@ def world_control(cs, wc, cp, t, s, know, ground):
 def world_guard(cs, wc, cp, s):
     """Touchdown height [m] of the flight guard (Eq. 7 on stance 1's floor, under the
     effective gravity ``g - f_hat_z / m``)."""
-    zf = wc[WC.target_z + int(cs[CS_LEG])]
-    ge = cp[CP_G] - cs[CS_FHAT + 2] / cp[CP_M]
-    return zf + touchdown_height(s[2], s[5], zf, cp[CP_DZ_TD], cp[CP_D_MIN], ge)
+    zf = wc[WC.target_z + int(cs[CS.leg])]
+    ge = cp[CP.g] - cs[CS.fhat + 2] / cp[CP.m]
+    return zf + touchdown_height(s[2], s[5], zf, cp[CP.dz_td], cp[CP.d_min], ge)
 
 
 @jit
@@ -252,28 +227,28 @@ def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, ground):
     status = plan_from(cs, cp, s, t, True, floor, z2, z3, True, fx, fy, stones, int(wc[WC.k]))
     if status:
         return status
-    leg = int(cs[CS_LEG])
+    leg = int(cs[CS.leg])
     other = 1 - leg
     if know and stones.shape[0] == 0:
-        wc[WC.next_floor] = ground_height(edges, heights, stones, cs[CS_TARGET + 2 * other],
-                                          cs[CS_TARGET + 2 * other + 1])  # fmt: skip
+        wc[WC.next_floor] = ground_height(edges, heights, stones, cs[CS.target + 2 * other],
+                                          cs[CS.target + 2 * other + 1])  # fmt: skip
         wc[WC.has_next] = 1.0
-    pv = cs[CS_PV : CS_PV + PV_SIZE]
+    pv = cs[CS.pv : CS.pv + PV.size]
     for j in range(5):
-        cs[CS_PLAN + j] = pv[PV_PZ1 + j]
+        cs[CS.plan + j] = pv[PV.pz1 + j]
     for j in range(6):
-        cs[CS_PLAN + 5 + j] = pv[PV_PX1 + j]
-        cs[CS_PLAN + 11 + j] = pv[PV_PY1 + j]
-    cs[CS_FOOT] = fx
-    cs[CS_FOOT + 1] = fy
-    cs[CS_FOOT + 2] = floor
+        cs[CS.plan + 5 + j] = pv[PV.px1 + j]
+        cs[CS.plan + 11 + j] = pv[PV.py1 + j]
+    cs[CS.foot] = fx
+    cs[CS.foot + 1] = fy
+    cs[CS.foot + 2] = floor
     wc[WC.floor] = floor
-    cs[CS_TARGET + 2 * other] = pv[PV_FOOT2]
-    cs[CS_TARGET + 2 * other + 1] = pv[PV_FOOT2 + 1]
+    cs[CS.target + 2 * other] = pv[PV.foot2]
+    cs[CS.target + 2 * other + 1] = pv[PV.foot2 + 1]
     wc[WC.target_z + other] = z2
-    cs[CS_T_ARRIVE + other] = pv[PV_T_TD2]
+    cs[CS.t_arrive + other] = pv[PV.t_td2]
     for j in range(3):
-        cs[CS_FEET + 3 * leg + j] = cs[CS_FOOT + j]
-    cs[CS_PHASE] = STANCE
-    cs[CS_TS] = 0.0
+        cs[CS.feet + 3 * leg + j] = cs[CS.foot + j]
+    cs[CS.phase] = STANCE
+    cs[CS.ts] = 0.0
     return 0
