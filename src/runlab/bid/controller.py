@@ -310,6 +310,18 @@ def controller_touchdown(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray
                       tick[3], tick[4], tick[5] + tick[6] * kk, tick[6])  # fmt: skip
     if status != 0:
         return status
+    leg = int(cs[CS.leg])
+    start_stance(cs, cs[CS.pv + PV.foot1], cs[CS.pv + PV.foot1 + 1], zf)
+    _set_target(cs, leg, cs[CS.foot], cs[CS.foot + 1])
+    cs[CS.t_td] = t
+    return 0
+
+
+@jit_inline
+def start_stance(cs: np.ndarray, fx: float, fy: float, fz: float) -> None:
+    """Start stance on the foot ``(fx, fy, fz)`` [m] from the preview in ``cs``: its stance
+    1 becomes the stance plan, the other leg aims at its stance-2 foot at TD2, the stance
+    foot's reference is the foot, and the stance timer starts."""
     for i in range(5):
         cs[CS.plan + i] = cs[CS.pv + PV.pz1 + i]
     for i in range(6):
@@ -317,18 +329,15 @@ def controller_touchdown(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray
         cs[CS.plan + 11 + i] = cs[CS.pv + PV.py1 + i]
     leg = int(cs[CS.leg])
     other = 1 - leg
-    cs[CS.foot] = cs[CS.pv + PV.foot1]
-    cs[CS.foot + 1] = cs[CS.pv + PV.foot1 + 1]
-    cs[CS.foot + 2] = zf
-    _set_target(cs, leg, cs[CS.foot], cs[CS.foot + 1])
+    cs[CS.foot] = fx
+    cs[CS.foot + 1] = fy
+    cs[CS.foot + 2] = fz
     _set_target(cs, other, cs[CS.pv + PV.foot2], cs[CS.pv + PV.foot2 + 1])
     cs[CS.t_arrive + other] = cs[CS.pv + PV.t_td2]
     for j in range(3):
         cs[CS.feet + 3 * leg + j] = cs[CS.foot + j]
     cs[CS.phase] = STANCE
     cs[CS.ts] = 0.0
-    cs[CS.t_td] = t
-    return 0
 
 
 @jit_inline

@@ -19,6 +19,7 @@ from runlab.bid.controller import (
     STANCE,
     feedback_force,
     gait_of,
+    start_stance,
 )
 from runlab.bid.flight import touchdown_height
 from runlab.bid.ground import ground_height, ground_margin, ground_project
@@ -147,6 +148,15 @@ def _set_targets(cs, t):
     cs[CS.t_arrive + other] = cs[CS.pv + PV.t_td2]
 
 
+@jit_inline
+def _aim(cs, wc, t, leg, z1, z2):
+    """Both foot targets from the last preview, on the floors ``z1`` (the coming stance's)
+    and ``z2`` [m]."""
+    _set_targets(cs, t)
+    wc[WC.target_z + leg] = z1
+    wc[WC.target_z + 1 - leg] = z2
+
+
 @jit
 def world_control(cs, wc, cp, t, s, know, ground):
     """A control tick at ``t`` [s]: in flight re-plan on the floors of the known map (looked
@@ -172,9 +182,7 @@ def world_control(cs, wc, cp, t, s, know, ground):
                            int(wc[WC.k]))  # fmt: skip
         if status:
             return status
-        _set_targets(cs, t)
-        wc[WC.target_z + leg] = z1
-        wc[WC.target_z + 1 - leg] = z2
+        _aim(cs, wc, t, leg, z1, z2)
         return 0
     status = 0
     for _ in range(4):
@@ -198,9 +206,7 @@ def world_control(cs, wc, cp, t, s, know, ground):
                 status = plan_from(cs, cp, s, t, False, z1, z2, z3, True, gx, gy, stones, 0)
     if status:
         return status
-    _set_targets(cs, t)
-    wc[WC.target_z + leg] = z1
-    wc[WC.target_z + 1 - leg] = z2
+    _aim(cs, wc, t, leg, z1, z2)
     return 0
 
 
@@ -233,22 +239,7 @@ def world_touchdown(cs, wc, cp, t, s, floor, fx, fy, know, ground):
         wc[WC.next_floor] = ground_height(edges, heights, stones, cs[CS.target + 2 * other],
                                           cs[CS.target + 2 * other + 1])  # fmt: skip
         wc[WC.has_next] = 1.0
-    pv = cs[CS.pv : CS.pv + PV.size]
-    for j in range(5):
-        cs[CS.plan + j] = pv[PV.pz1 + j]
-    for j in range(6):
-        cs[CS.plan + 5 + j] = pv[PV.px1 + j]
-        cs[CS.plan + 11 + j] = pv[PV.py1 + j]
-    cs[CS.foot] = fx
-    cs[CS.foot + 1] = fy
-    cs[CS.foot + 2] = floor
+    start_stance(cs, fx, fy, floor)
     wc[WC.floor] = floor
-    cs[CS.target + 2 * other] = pv[PV.foot2]
-    cs[CS.target + 2 * other + 1] = pv[PV.foot2 + 1]
     wc[WC.target_z + other] = z2
-    cs[CS.t_arrive + other] = pv[PV.t_td2]
-    for j in range(3):
-        cs[CS.feet + 3 * leg + j] = cs[CS.foot + j]
-    cs[CS.phase] = STANCE
-    cs[CS.ts] = 0.0
     return 0
