@@ -84,8 +84,7 @@ def test_the_world_loops_python_twin_on_stones_is_the_compiled_loop(name, monkey
     monkeypatch.setattr(world, "world_loop", twin)
     b = _run(o, 1.15, -10.0)
     assert a.failure is not None or a.touchdowns["t"].size > 3
-    b.engine, b.engine_reason = "python", "no compiled table"
-    _same(a, b)
+    _same(a, b, python=False)  # the twin ran where the loop is looked up: labelled compiled
 
 
 @pytest.mark.parametrize("name", list(STONES))
@@ -96,9 +95,10 @@ def test_the_compiled_world_loop_crosses_or_fails_on_stones(name):
     assert a.failure is not None or a.touchdowns["t"].size > 3
 
 
-def _same(a, b):
-    assert (a.engine, b.engine) == ("compiled", "python")
-    assert "world_loop" in a.engine_reason and "no compiled table" in b.engine_reason
+def _same(a, b, python=True):
+    assert a.engine == "compiled" and "world_loop" in a.engine_reason
+    if python:
+        assert b.engine == "python" and "no compiled table" in b.engine_reason
     for k in ("t", "pos", "vel", "phase", "leg", "feet", "foot_targets", "force_cmd",
               "force_leg", "cmp", "force_estimate"):  # fmt: skip
         assert np.array_equal(getattr(a, k), getattr(b, k)), k

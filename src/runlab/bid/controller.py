@@ -236,6 +236,19 @@ def controller_start(cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, le
 
 
 @jit_inline
+def hold_tick(cs, t, nom_x, nom_y, vx, vy, phi, yaw):
+    """Keep the control tick ``t`` [s] and the joystick's nominal CoM, input and heading at
+    it, from which a touchdown inside the tick extrapolates them."""
+    cs[CS.tick] = t
+    cs[CS.tick + 1] = nom_x
+    cs[CS.tick + 2] = nom_y
+    cs[CS.tick + 3] = vx
+    cs[CS.tick + 4] = vy
+    cs[CS.tick + 5] = phi
+    cs[CS.tick + 6] = yaw
+
+
+@jit_inline
 def controller_tick(
     cs: np.ndarray, cp: np.ndarray, t: float, s: np.ndarray, nom_x: float, nom_y: float,
     vx: float, vy: float, phi: float, yaw: float,
@@ -247,13 +260,7 @@ def controller_tick(
     re-plan (Sec. III-F), update both foot targets and swing references. In stance: the swing
     reference of the other foot. Returns 0, or the planner's status code of a failed re-plan.
     """
-    cs[CS.tick] = t
-    cs[CS.tick + 1] = nom_x
-    cs[CS.tick + 2] = nom_y
-    cs[CS.tick + 3] = vx
-    cs[CS.tick + 4] = vy
-    cs[CS.tick + 5] = phi
-    cs[CS.tick + 6] = yaw
+    hold_tick(cs, t, nom_x, nom_y, vx, vy, phi, yaw)
     leg = int(cs[CS.leg])
     other = 1 - leg
     if cs[CS.phase] == STANCE:

@@ -29,7 +29,6 @@ import numpy as np
 
 from runlab.bid import plant
 from runlab.bid.controller import (
-    STANCE,
     BIDController,
 )
 from runlab.bid.ground import ground_table
@@ -47,19 +46,16 @@ from runlab.bid.records import (
     PlantParams,
     R,
     Series,
-    tick_records,
 )
 from runlab.bid.steering import integrate_joystick, sample_joystick
 from runlab.bid.terrain import Flat
 from runlab.bid.vertical import INPUT_LIMIT
 from runlab.bid.world_loop import (
-    DETAIL,
-    EV,
-    TD,
     Control,
     Mode,
     Observer,
-    Records,
+    complete_stances,
+    new_records,
     world_loop,
 )
 from runlab.bid.world_plan import WC
@@ -239,8 +235,6 @@ class LoopOutput:
         are complete.
     stances : int
         Completed stances.
-    in_stance : bool
-        Whether the run ended in stance (then row ``stances`` is its touchdown).
     apexes : (A, 4) ndarray
         ``t, x, y, z`` per apex.
     counts : ndarray
@@ -260,7 +254,6 @@ class LoopOutput:
     rec: np.ndarray
     st: np.ndarray
     stances: int
-    in_stance: bool
     apexes: np.ndarray
     counts: np.ndarray
     status: int
@@ -284,14 +277,7 @@ def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, 
     cmd = sample_joystick(joystick, t)
     nom, phi = integrate_joystick(cmd, dt, s[:2], ctrl.heading0)
     fext = sample_force(external_force, t)
-    ms = int(duration / p.T_s) + 4
-    rec = tick_records(n)
-    st = np.zeros((ms, ST.size))
-    tds = np.zeros((ms + 1, TD.size))
-    ap = np.zeros((ms + 2, 4))
-    counts = np.zeros(len(EV), np.int64)
-    fail_state = np.zeros(6)
-    detail = np.zeros(DETAIL.size)
+    out = new_records(n, duration, p.T_s)
     ctrl.start(0.0, s)
     table = ground_table(Flat(p.z_floor))
     no_feet = Swing(True, 0.0, (math.inf, math.inf), np.zeros((2, FT.size)),
@@ -302,12 +288,11 @@ def run_loop(p: BIDParams, ctrl: BIDController, s: np.ndarray, duration: float, 
         PlantParams(float(p.m), float(p.g), float(p.z_floor), bool(p.projection),
                     world.limits), table, no_feet,
         Observer(world.observer, float(world.observer_tau), world.noise), bounds.as_array(),
-        Mode(True, world.record_aim, world.max_stances),
-        Records(rec, st, tds, ap, counts, fail_state, detail))  # fmt: skip
+        Mode(True, world.record_aim, world.max_stances), out)  # fmt: skip
     wall = time.perf_counter() - t0
-    nc = ns - int(ns > 0 and st[ns - 1, ST.t_to] == 0.0)  # the last stance took off or not
-    return LoopOutput(t, nom, phi, cmd, fext, rec[:kk], st, nc, ctrl.phase == STANCE, ap[:na],
-                      counts, status, t_fail, bad, s, wall, tds[:ntd])  # fmt: skip
+    return LoopOutput(t, nom, phi, cmd, fext, out.rec[:kk], out.st,
+                      complete_stances(out.st, ns), out.ap[:na], out.counts, status, t_fail, bad,
+                      s, wall, out.tds[:ntd])  # fmt: skip
 
 
 def simulate(

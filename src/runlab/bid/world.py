@@ -80,7 +80,6 @@ from runlab.bid.records import (
     PlantParams,
     R,
     Series,
-    tick_records,
 )
 from runlab.bid.simulate import (
     BIDRun,
@@ -101,8 +100,9 @@ from runlab.bid.world_loop import (
     Control,
     Mode,
     Observer,
-    Records,
+    complete_stances,
     ground_twin,
+    new_records,
     world_loop,
 )
 from runlab.bid.world_plan import WC
@@ -413,14 +413,8 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
     past = np.zeros((2, 2, past_capacity(dt)))
     lim = o.limits
     swing_lim = (math.inf, math.inf) if lim is None else (lim.max_length, lim.max_swing_speed)
-    ms = int(duration / p.T_s) + 4
-    rec = tick_records(n)
-    st = np.zeros((ms, ST.size))
-    tds = np.zeros((ms + 1, TD.size))
-    ap = np.zeros((ms, 4))
-    counts = np.zeros(len(EV), np.int64)
-    fail_state = np.zeros(6)
-    detail = np.zeros(DETAIL.size)
+    out = new_records(n, duration, p.T_s)
+    rec, st, tds, ap, counts, fail_state, detail = out
     t0 = time.perf_counter()
     kk, ns, ntd, na, status, t_fail, value = loop(
         s, dt, n, Series(nom, cmd, phi, fext), Control(cs, wc, cp),
@@ -428,13 +422,12 @@ def _compiled_terrain(p, o, s, z0, ground, table, loop, duration, dt, joystick,
                     _limits(lim)), table,
         Swing(bool(o.known), float(o.swing_clearance), swing_lim, ft, ahead, past),
         Observer(np.zeros(OB.size), float(o.observer_tau), _observer_noise(o, n)),
-        bounds.as_array(), Mode(False, False, max_stances or 0),
-        Records(rec, st, tds, ap, counts, fail_state, detail))  # fmt: skip
+        bounds.as_array(), Mode(False, False, max_stances or 0), out)  # fmt: skip
     wall = time.perf_counter() - t0
-    nc = ns - int(ns > 0 and st[ns - 1, ST.t_to] == 0.0)  # the last stance took off or not
-    out = LoopOutput(t_grid, nom, phi, cmd, fext, rec[:kk], st, nc, False, ap[:na], counts,
-                     status, t_fail, value, fail_state, wall)  # fmt: skip
-    series = loop_series(p, dt, out)
+    nc = complete_stances(st, ns)
+    series = loop_series(p, dt, LoopOutput(t_grid, nom, phi, cmd, fext, rec[:kk], st, nc,
+                                           ap[:na], counts, status, t_fail, value, fail_state,
+                                           wall))  # fmt: skip
     series["stances"]["floor"] = st[:nc, ST.floor].copy()
     series["stances"]["kind"] = [KIND_NAMES[int(c)] for c in st[:nc, ST.kind]]
     touchdowns = _touchdowns(tds[:ntd])

@@ -44,6 +44,7 @@ from runlab.bid.controller import (
     controller_tick,
     controller_touchdown,
     guard_height,
+    hold_tick,
 )
 from runlab.bid.ground import (
     ground_height,
@@ -63,6 +64,7 @@ from runlab.bid.records import (
     _record_leg_force,
     _record_tick,
     _record_touchdown,
+    tick_records,
 )
 from runlab.bid.world_plan import WC, world_control, world_guard, world_touchdown
 from runlab.bid.world_status import (
@@ -169,6 +171,20 @@ class Records(NamedTuple):
     detail: np.ndarray
 
 
+def new_records(n: int, duration: float, T_s: float) -> Records:
+    """Zeroed :class:`Records` for ``n`` ticks of a run of ``duration`` [s] whose stances last
+    ``T_s`` [s] (room for every stance, touchdown and apex it can have)."""
+    ms = int(duration / T_s) + 4
+    return Records(tick_records(n), np.zeros((ms, ST.size)), np.zeros((ms + 1, TD.size)),
+                   np.zeros((ms + 2, 4)), np.zeros(len(EV), np.int64), np.zeros(6),
+                   np.zeros(DETAIL.size))  # fmt: skip
+
+
+def complete_stances(st: np.ndarray, ns: int) -> int:
+    """How many of the ``ns`` stances recorded in ``st`` took off (the last may not have)."""
+    return ns - int(ns > 0 and st[ns - 1, ST.t_to] == 0.0)
+
+
 class Mode(NamedTuple):
     """How the loop runs: with the paper's feet (``paper``: put at the stance plan's mean CMP
     at touchdown, the touchdown at the guard, the controller of
@@ -238,13 +254,7 @@ def world_loop(s, dt, nsteps, series, control, plant, ground, swing, observer, b
             status = controller_tick(cs, cp, t, s, nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1],
                                      phi[k], cmd[k, 2])  # fmt: skip
         else:
-            cs[CS.tick] = t
-            cs[CS.tick + 1] = nom[k, 0]
-            cs[CS.tick + 2] = nom[k, 1]
-            cs[CS.tick + 3] = cmd[k, 0]
-            cs[CS.tick + 4] = cmd[k, 1]
-            cs[CS.tick + 5] = phi[k]
-            cs[CS.tick + 6] = cmd[k, 2]
+            hold_tick(cs, t, nom[k, 0], nom[k, 1], cmd[k, 0], cmd[k, 1], phi[k], cmd[k, 2])
             status = world_control(cs, wc, cp, t, s, know, ground)
         if status != 0:
             fail_state[:] = s
