@@ -4,8 +4,8 @@ The loop steps MuJoCo with its own ``mj_step`` and gives the controller, at each
 what runlab's MuJoCo plant gives it: the state in runlab's coordinates
 (:class:`~runlab.biped.MujocoMap`), the touchdowns and liftoffs of the debounced foot switch
 (:class:`~runlab.biped.FootSwitch`), the apexes seen at ticks
-(:class:`~runlab.biped.ApexDetector`) and, in stance, the contact-aided velocity
-(:class:`~runlab.biped.ContactAidedVelocity`). It is ``runlab biped run --plant mujoco``
+(:class:`~runlab.biped.ApexDetector`) and, in stance and at a touchdown, the contact-aided
+velocity (:class:`~runlab.biped.ContactAidedVelocity`). It is ``runlab biped run --plant mujoco``
 without the failure checks and the logging, and gives the same numbers, bit for bit
 (``tests/biped/test_user_loop.py``).
 
@@ -61,7 +61,9 @@ def main(strides: int = 3, height: float = 1.0, speed: float = 2.0) -> dict:
 
     def notify(name: str, tt: float, leg: int) -> None:
         events.append((tt, name, leg))
-        controller.notify(name, tt, q, v, leg)
+        # A touchdown is told with the velocity its stance's control calls will see.
+        seen = aided.velocity(q, v, leg) if name == "touchdown" else v
+        controller.notify(name, tt, q, seen, leg)
 
     while lifted < strides:
         q, v = read.state(data)

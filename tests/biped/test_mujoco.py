@@ -105,7 +105,7 @@ def test_the_mjcf_carries_the_parameters_and_the_ground_step():
     m = mujoco.MjModel.from_xml_string(mjcf_xml(p, s, ground_step=(2.0, 0.04)))
     assert m.body_mass.sum() == pytest.approx(p.total_mass, rel=1e-12)
     assert m.nu == 4 and m.neq == 2 and m.nq == 11
-    step = m.geom("step")
+    step = m.geom("step0")
     top = step.pos[2] + step.size[2]
     assert top + s.foot_radius == pytest.approx(0.04)  # a foot centre touches at 4 cm
     assert step.pos[0] - step.size[0] == pytest.approx(2.0)

@@ -39,8 +39,10 @@ import numpy as np
 
 from runlab._jit import jit
 from runlab.biped import kernel, sensing, task_law
+from runlab.biped.contact_aided import stance_velocity
 from runlab.biped.dynamics import (
     FLIGHT,
+    GROUND_EDGES,
     BipedDynamics,
     _pin_com,
     _pin_com_velocity,
@@ -99,11 +101,14 @@ def _pin_plant_com(terms, q, v, robot):
 
 
 @jit
-def _controller_state(q, v, cfg, sense):
-    """What the controller sees now (:func:`runlab.biped.sensing.seen`)."""
+def _controller_state(q, v, mode, cfg, sense, tab):
+    """What the controller sees now (:func:`runlab.biped.sensing.seen`): the state itself
+    with exact sensing, else the sample, its velocity contact-aided in stance
+    (:func:`~runlab.biped.contact_aided.stance_velocity` on the controller's tables)."""
     if cfg[CFG.exact] != 0.0:
         return q, v
-    return sensing.seen(int(cfg[CFG.delay]), sense.st, sense.samples)
+    qs, vs = sensing.seen(int(cfg[CFG.delay]), sense.st, sense.samples)
+    return qs, stance_velocity(qs, vs, mode, tab)
 
 
 @jit
@@ -122,7 +127,7 @@ def _control_point(which, prog, models, t, q, v, mode, terms, tau, ref, rec, S, 
         if mode == FLIGHT and prog.P[PROG.apex_pending] != 0.0 and t >= prog.P[PROG.plan_t0]:
             info[0], info[1] = RETURN.need_control, which  # the apex update is due
             return 1
-        qs, vs = _controller_state(q, v, cfg, sense)
+        qs, vs = _controller_state(q, v, mode, cfg, sense, models.landing)
         tc = terms if cfg[CFG.same_terms] != 0.0 else all_terms(qs, vs, models.control)
         tq, base = task_law.torque(prog, t, qs, vs, mode, tc, models.landing)
         if not math.isfinite(tq[0] + tq[1] + tq[2] + tq[3]):
@@ -167,7 +172,7 @@ def _segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense):
     """
     T, Q, V, TAU, F = rec.t, rec.q, rec.v, rec.tau, rec.force
     friction, weight = cfg[CFG.friction], cfg[CFG.weight]
-    ground = cfg[CFG.ground:CFG.ground + 2]
+    ground = cfg[CFG.ground:CFG.ground + 2 * GROUND_EDGES]
     dt, substeps = cfg[CFG.dt], cfg[CFG.substeps]
     tab = models.plant
     t = S[STATE.t]
@@ -383,6 +388,7 @@ class RigidLoop:
             self.models = Models(tab, tab, kernel.tables(robot.params))
         self.ground = self.dynamics.ground
         self.same_model = law and controller.robot.params == robot.params
+        self.exact = opt.exact_sensing
 
     def begin(self, q, v) -> None:
         pass
@@ -394,7 +400,9 @@ class RigidLoop:
         return q.copy(), v.copy()  # the segment stopped at the located apex
 
     def observe(self, q, v, mode: int) -> tuple[np.ndarray, np.ndarray]:
-        return q, v
+        if self.exact:
+            return q, v
+        return q, stance_velocity(q, v, mode, self.models.landing)  # as _controller_state
 
     def close(self, res: BipedResult) -> None:
         pass

@@ -13,9 +13,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from runlab._jit import jit
 from runlab.biped import kernel
-from runlab.biped.equations import FLIGHT, impact
+from runlab.biped.equations import impact
 from runlab.biped.model import PlanarBiped
+
+
+@jit
+def stance_velocity(q, v, mode, tab):
+    """The contact-aided velocity: ``v`` in flight (``mode < 0``), else ``v`` projected onto
+    stance foot ``mode``'s constraint (the plastic impact map, Eq. 10) on the tables
+    ``tab`` (:func:`runlab.biped.kernel.tables`). What a controller acts on whenever its
+    velocity is measured rather than the state's own: a sample a tick old at a touchdown
+    is the landing foot's pre-impact motion, which the stance law would fight."""
+    if mode < 0:
+        return v
+    return impact(q, v, mode, tab)[0]
 
 
 class ContactAidedVelocity:
@@ -37,6 +50,6 @@ class ContactAidedVelocity:
         """The velocity (7,) [m/s, rad/s] given to the controller at state ``(q, v)`` in
         ``mode``: ``v`` itself in flight (or when not :attr:`enabled`), else projected onto
         the stance foot ``mode``'s constraint."""
-        if mode == FLIGHT or not self.enabled:
+        if not self.enabled:
             return v
-        return impact(q, v, mode, self._tab)[0]
+        return stance_velocity(q, v, mode, self._tab)

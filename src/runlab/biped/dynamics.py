@@ -26,7 +26,7 @@ from runlab.biped.equations import FLIGHT, impact, push, solve
 from runlab.biped.equations import pin_all_terms as _pin_all_terms
 from runlab.biped.kernel import all_terms, com_velocity, dynamics_terms, feet
 from runlab.biped.model import PlanarBiped, Terms
-from runlab.biped.options import BACKENDS, Backend  # noqa: F401 (re-exported)
+from runlab.biped.options import BACKENDS, GROUND_EDGES, Backend  # noqa: F401 (re-exported)
 from runlab.hybrid.events import bracket_update, trial_point
 
 EVENTS = {FLIGHT: ("touchdown0", "touchdown1", "apex"), 0: ("liftoff", "strike1", ""),
@@ -69,9 +69,29 @@ FLAT = np.array([math.inf, 0.0])
 
 @jit
 def ground_height(x, ground):
-    """Ground height at ``x`` [m]: ``ground = [x_step, height]``, 0 before the step edge and
-    ``height`` from it on (flat ground: ``height = 0``)."""
-    return ground[1] if x >= ground[0] else 0.0
+    """Ground height at ``x`` [m] over a profile of steps.
+
+    ``ground = [x_1, h_1, x_2, h_2, ...]``, its edges in increasing order: the height is 0
+    before ``x_1``, and ``h_k`` from ``x_k`` up to the next edge (one step: ``[x_step,
+    height]``; flat: :data:`FLAT`). Unused pairs have ``x = inf`` (:func:`ground_array`).
+    """
+    h = 0.0
+    for k in range(ground.shape[0] // 2):
+        if x < ground[2 * k]:
+            break
+        h = ground[2 * k + 1]
+    return h
+
+
+def ground_array(pairs, size: int = GROUND_EDGES) -> np.ndarray:
+    """``[x_1, h_1, ...]`` of ``size`` edges (:func:`ground_height`) from ``(x, height)``
+    pairs [m], padded with edges at ``x = inf``."""
+    flat = np.asarray(pairs, dtype=float).reshape(-1)
+    if flat.size > 2 * size:
+        raise ValueError(f"a ground of {flat.size // 2} edges, at most {size}")
+    out = np.tile(FLAT, size)
+    out[:flat.size] = flat
+    return out
 
 
 @jit
@@ -210,8 +230,7 @@ class BipedDynamics:
     def gaps(self, q) -> np.ndarray:
         """Heights of both feet above the ground [m], (2,)."""
         f = self.feet(q)
-        return np.array([f[i, 1] - (self.ground[1] if f[i, 0] >= self.ground[0] else 0.0)
-                         for i in range(2)])  # fmt: skip
+        return np.array([f[i, 1] - ground_height(f[i, 0], self.ground) for i in range(2)])
 
     def feet(self, q) -> np.ndarray:
         """Positions of both feet [m], (2, 2)."""

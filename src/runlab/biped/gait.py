@@ -493,6 +493,23 @@ def gait_controller(robot: PlanarBiped, targets: Sequence[ApexState], gait: Gait
                                  vpp_above=vpp_above, apex_replan=apex_replan)  # fmt: skip
 
 
+#: A designed gait's run starts this far above its apex [m] (:func:`start_apex`).
+START_RISE = 0.03
+
+
+def start_apex(gait: Gait, target: ApexState) -> ApexState:
+    """The apex a run on ``gait`` starts from, toward ``target``: the target itself for the
+    paper's gait; :data:`START_RISE` above it for a designed gait, whose legs start straight
+    down (:func:`start_leg_length`) and must swing to the touchdown angle within the first
+    flight. Measured at 2 m/s (a 2 cm fall from the gait's own apex, 64 ms): a +-10% model
+    error falls at the first touchdown (friction) for seeds 0 and 1 from the apex, for seed
+    1 from 1 cm above, for neither from 1.5 cm; 3 cm costs the first stride at 2.5 m/s the
+    600 N m clamp."""
+    if gait.name == "paper":
+        return target
+    return ApexState(target.height + START_RISE, target.speed)
+
+
 def start_legs(robot: PlanarBiped, gait: Gait) -> float:
     """The start's leg length [m]: the default 0.5 m for the paper's gait, else
     :func:`start_leg_length`."""
@@ -543,4 +560,5 @@ def envelope(robot: PlanarBiped, speeds: Sequence[float], *,
 
 __all__ = ["GAITS", "PAPER_GAIT", "DesignedGait", "Gait", "GaitDesign", "StrideLoad",
            "design_gait", "designed", "envelope", "gait_controller", "gait_load", "planned_load",
-           "run_gait", "stance_torques", "start_leg_length", "start_legs"]  # fmt: skip
+           "run_gait", "stance_torques", "start_apex", "start_leg_length",
+           "start_legs"]  # fmt: skip

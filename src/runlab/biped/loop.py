@@ -28,6 +28,7 @@ from typing import Any, NamedTuple, Protocol
 import numpy as np
 
 from runlab._jit import jit
+from runlab.biped.dynamics import GROUND_EDGES, ground_array
 from runlab.biped.equations import FLIGHT
 from runlab.biped.pose import POSE, pose_check, pose_message
 from runlab.biped.result import BipedResult, add_apex, checked_torque, finish, tell
@@ -62,7 +63,7 @@ CFG = layout(
     friction=1,
     weight=1,  # [N]
     act=4,  # the plant's actuators, ActuatorParams.as_array()
-    ground=2,  # the ground step, SimOptions.ground
+    ground=2 * GROUND_EDGES,  # the ground, SimOptions.ground, as dynamics.ground_array
     law=1,  # 1: the loop runs the controller's law; 0: Python's control at each call
     same_terms=1,  # 1: the controller's model terms are the plant's (exact sensing, same model)
     exact=1,  # 1: the controller sees the true state
@@ -180,7 +181,7 @@ class LoopPlant(Protocol):
     models
         What the segment reads of the plant (and of the controller's model).
     ground
-        The ground step ``[x_step, height]`` [m].
+        The ground ``[x_1, h_1, ...]`` [m] (:func:`~runlab.biped.dynamics.ground_height`).
     same_model
         Whether the controller's model is the plant's (the loop may reuse the plant's terms).
     """
@@ -213,7 +214,7 @@ def settings(opt, robot, plant: LoopPlant, law: bool, exact: bool) -> np.ndarray
                                                            opt.leg_margin)  # fmt: skip
     cfg[CFG.friction], cfg[CFG.weight] = opt.friction, robot.total_mass * robot.params.gravity
     cfg[CFG.act:CFG.act + 4] = opt.actuators.as_array()
-    cfg[CFG.ground:CFG.ground + 2] = plant.ground
+    cfg[CFG.ground:CFG.ground + 2 * GROUND_EDGES] = ground_array(plant.ground)
     cfg[CFG.law], cfg[CFG.same_terms] = law, plant.same_model and exact
     cfg[CFG.exact], cfg[CFG.delay] = exact, opt.sensor_delay
     cfg[CFG.push_time], cfg[CFG.substeps], cfg[CFG.dt] = opt.push_time, opt.substeps, opt.dt
@@ -334,7 +335,10 @@ def drive(robot, controller, q: np.ndarray, v: np.ndarray, t_end: float, opt, pl
             continue
         if kind_ev == EVENT.apex:
             add_apex(res, robot, tt, *plant.apex_state(q, v))
-        tell(res, controller, _EVENT_NAMES[kind_ev], tt, *sensors.measure(q, v), leg, fail)
+        qm, vm = sensors.measure(q, v)
+        if kind_ev == EVENT.touchdown:  # as its stance's control calls will see it (MuJoCo:
+            qm, vm = plant.observe(qm, vm, leg)  # the contact-aided velocity, post-impact)
+        tell(res, controller, _EVENT_NAMES[kind_ev], tt, qm, vm, leg, fail)
         if kind_ev == EVENT.unload:  # the liftoff at a tick boundary
             S[STATE.mode], S[STATE.has_anchor] = FLIGHT, 0.0
             MODE[n] = FLIGHT

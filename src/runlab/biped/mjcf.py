@@ -28,6 +28,7 @@ The model (MuJoCo's x-z plane is runlab's x-y plane; z up):
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 from runlab.biped.params import BipedParams
@@ -114,9 +115,36 @@ def _v(*xs: float) -> str:
     return " ".join(repr(float(x)) for x in xs)
 
 
+def _terrain(edges: tuple[tuple[float, float], ...], r: float, contact: str) -> tuple[float, str]:
+    """The floor plane's height and the boxes of the ground over ``edges`` (a foot centre
+    of radius ``r`` touches a level ``h`` at ``h``): the plane lies at the lowest level, a
+    box runs from each higher stretch's edge to the next (the last 100 m long)."""
+    if not edges:
+        return -r, ""
+    xs = [e[0] for e in edges]
+    # Each stretch's centre and half length; the outer two are 100 m long.
+    spans = [(xs[0] - 50.0, 50.0)]
+    spans += [((a + b) / 2, (b - a) / 2) for a, b in itertools.pairwise(xs)]
+    spans.append((xs[-1] + 50.0, 50.0))
+    levels = [0.0] + [e[1] for e in edges]
+    low = min(levels)
+    bottom = low - 1.0
+    boxes = []
+    for (x, half), h in zip(spans, levels, strict=True):
+        if h == low:
+            continue
+        top = h - r
+        boxes.append(f'<geom name="step{len(boxes)}" type="box" '
+                     f'pos="{_v(x, 0, (top + bottom) / 2)}" '
+                     f'size="{_v(half, 1.0, (top - bottom) / 2)}" contype="0" '
+                     f'conaffinity="1" {contact}/>')  # fmt: skip
+    return low - r, "".join(boxes)
+
+
 def mjcf_xml(params: BipedParams | None = None, settings: MujocoParams | None = None, *,
              friction: float = 1.0,
-             ground_step: tuple[float, float] = (0.0, 0.0)) -> str:  # fmt: skip
+             ground_step: tuple[float, float] = (0.0, 0.0),
+             ground_profile: tuple[tuple[float, float], ...] = ()) -> str:  # fmt: skip
     """The MJCF text of the biped (see the module docstring for the model).
 
     Parameters
@@ -129,6 +157,10 @@ def mjcf_xml(params: BipedParams | None = None, settings: MujocoParams | None = 
         Coulomb friction coefficient of the foot-ground contact [-].
     ground_step
         ``(x_step, height)``: the ground is ``height`` from ``x_step`` on [m]; (0, 0): flat.
+    ground_profile
+        A ground of many steps instead, ``(x_k, h_k)`` edges as
+        :attr:`~runlab.biped.options.SimOptions.ground_profile`: the floor plane lies at
+        the lowest level, and a box ``step<i>`` carries each higher stretch.
 
     Returns
     -------
@@ -165,14 +197,8 @@ def mjcf_xml(params: BipedParams | None = None, settings: MujocoParams | None = 
             f'<body name="lower_b{i}" pos="{_v(d, 0, 0)}">{link(f"knee_b{i}", f"foot_b{i}")}'
             f"</body></body>"
         )  # fmt: skip
-    step_x, height = ground_step
-    step = ""
-    if height != 0.0:
-        # A box 100 m long whose top is ``height`` from ``step_x`` on.
-        top = height - r
-        step = (f'<geom name="step" type="box" pos="{_v(step_x + 50.0, 0, (top - 1.0) / 2)}" '
-                f'size="{_v(50.0, 1.0, (top + 1.0) / 2)}" contype="0" conaffinity="1" '
-                f"{contact}/>")  # fmt: skip
+    edges = tuple(ground_profile) or ((ground_step,) if ground_step[1] != 0.0 else ())
+    floor, step = _terrain(edges, r, contact)
     closures = "".join(
         f'<connect site1="foot_a{i}" site2="foot_b{i}" solref="{_v(s.closure_timeconst, 1.0)}" '
         f'solimp="{closure_solimp}"/>'
@@ -190,7 +216,7 @@ def mjcf_xml(params: BipedParams | None = None, settings: MujocoParams | None = 
     </default>
   </default>
   <worldbody>
-    <geom name="floor" type="plane" pos="{_v(0, 0, -r)}" size="0 0 1" contype="0" conaffinity="1"
+    <geom name="floor" type="plane" pos="{_v(0, 0, floor)}" size="0 0 1" contype="0" conaffinity="1"
           {contact}/>
     {step}
     <body name="trunk">

@@ -82,6 +82,8 @@ class MujocoBiped:
         Foot-ground friction coefficient [-].
     ground_step
         ``(x_step, height)`` of an unforeseen ground step [m]; (0, 0): flat.
+    ground_profile
+        A ground of many steps instead (:func:`~runlab.biped.mjcf.mjcf_xml`).
 
     Attributes
     ----------
@@ -98,12 +100,12 @@ class MujocoBiped:
 
     def __init__(self, params: BipedParams | None = None, settings: MujocoParams | None = None,
                  *, friction: float = 1.0, ground_step: tuple[float, float] = (0.0, 0.0),
-                 ) -> None:  # fmt: skip
+                 ground_profile: tuple[tuple[float, float], ...] = ()) -> None:  # fmt: skip
         self._mj = mj = _mujoco()
         self.params = params or BipedParams()
         self.settings = settings or MujocoParams()
         self.xml = mjcf_xml(self.params, self.settings, friction=friction,
-                            ground_step=ground_step)  # fmt: skip
+                            ground_step=ground_step, ground_profile=ground_profile)  # fmt: skip
         self.model = mj.MjModel.from_xml_string(self.xml)
         self.data = mj.MjData(self.model)
         self.map = MujocoMap(self.model)
@@ -228,8 +230,8 @@ def simulate_mujoco(
     q, v = start_state(robot, q0, v0, t_end)
     _ticks(opt, settings)
     warned = WARNINGS.copy()
-    ground = (opt.ground_step_x, opt.ground_step_height)
-    plant = MujocoBiped(robot.params, settings, friction=opt.friction, ground_step=ground)
+    plant = MujocoBiped(robot.params, settings, friction=opt.friction,
+                        ground_profile=opt.ground_edges)  # fmt: skip
     plant.set_state(q, v)
     res = new_result(robot, t_end, opt.dt)
     res.engine, res.engine_reason = "mujoco", "plant='mujoco': MuJoCo steps the robot"

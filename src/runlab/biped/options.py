@@ -38,6 +38,8 @@ class Backend(StrEnum):
 
 
 BACKENDS = tuple(b.value for b in Backend)
+#: The most step edges a ground profile has (:attr:`SimOptions.ground_profile`).
+GROUND_EDGES = 64
 
 #: The physics engines of the plant.
 PLANTS = ("runlab", "mujoco")
@@ -83,6 +85,11 @@ class SimOptions:
         The plant's ground: height 0 before ``x = ground_step_x`` and
         ``ground_step_height`` from it on [m] (an unforeseen step: the controller is not
         told). Default: flat (a step of height 0).
+    ground_profile : tuple of (float, float)
+        A ground of many steps instead: ``(x_k, h_k)`` pairs, the ground ``h_k`` high from
+        ``x_k`` up to the next edge [m] (0 before the first), the edges strictly increasing,
+        at most :data:`GROUND_EDGES`, ``|h_k| <= 0.3``. Not with
+        ``ground_step_height``. Default: none.
     sensor_delay : int
         The controller sees the state measured this many ticks earlier [ticks] (contact,
         the mode, it sees at once, as from a foot switch; :mod:`runlab.biped.sensing`).
@@ -129,6 +136,7 @@ class SimOptions:
     actuators: ActuatorParams = field(default_factory=lambda: NO_LIMITS)
     ground_step_x: float = param(0.0, unit="m")
     ground_step_height: float = param(0.0, unit="m", lo=-0.3, hi=0.3)
+    ground_profile: tuple[tuple[float, float], ...] = ()
     sensor_delay: int = int_param(0, lo=0, hi=10)
     encoder_noise: float = param(0.0, unit="rad", lo=0.0, hi=0.1)
     encoder_rate_noise: float = param(0.0, unit="rad/s", lo=0.0, hi=10.0)
@@ -153,6 +161,11 @@ class SimOptions:
             raise InvalidParameter("sensors", "a sensor model with raw noise",
                                    "either the sensor model or encoder_noise, "
                                    "encoder_rate_noise, imu_noise and imu_rate_noise")  # fmt: skip
+        _check_profile(self.ground_profile)
+        if self.ground_profile and self.ground_step_height != 0.0:
+            raise InvalidParameter("ground_profile", "a profile with a ground step",
+                                   "either ground_profile or ground_step_x and "
+                                   "ground_step_height")  # fmt: skip
         if not isinstance(self.mujoco, MujocoParams):
             raise InvalidParameter("mujoco", self.mujoco, "a MujocoParams")
         if self.plant == "mujoco" and self.update_on_event:
@@ -161,9 +174,20 @@ class SimOptions:
 
     @property
     def ground(self) -> np.ndarray:
-        """``[x_step, height]`` of the ground step
-        (:func:`runlab.biped.dynamics.ground_height`)."""
+        """The ground ``[x_1, h_1, ...]`` (:func:`runlab.biped.dynamics.ground_height`): the
+        profile's edges, else ``[x_step, height]`` of the ground step."""
+        if self.ground_profile:
+            return np.array(self.ground_profile, dtype=float).reshape(-1)
         return np.array([self.ground_step_x, self.ground_step_height])
+
+    @property
+    def ground_edges(self) -> tuple[tuple[float, float], ...]:
+        """The ground as ``(x, height)`` edges (none: flat)."""
+        if self.ground_profile:
+            return tuple((float(x), float(h)) for x, h in self.ground_profile)
+        if self.ground_step_height != 0.0:
+            return ((self.ground_step_x, self.ground_step_height),)
+        return ()
 
     @property
     def exact_sensing(self) -> bool:
@@ -177,3 +201,19 @@ class SimOptions:
         """``"ideal"`` (the torque is recomputed at a contact event inside a tick) or
         ``"strict"`` (a zero-order hold: the torque changes only at ticks)."""
         return "ideal" if self.update_on_event else "strict"
+
+
+def _check_profile(profile) -> None:
+    """:class:`InvalidParameter` unless ``profile`` is a valid ``ground_profile``."""
+    want = (f"a tuple of at most {GROUND_EDGES} (x [m], height [m]) pairs, x finite and "
+            "strictly increasing, |height| <= 0.3")
+    if not isinstance(profile, tuple) or len(profile) > GROUND_EDGES:
+        raise InvalidParameter("ground_profile", profile, want)
+    last = -math.inf
+    for pair in profile:
+        ok = isinstance(pair, tuple) and len(pair) == 2 and all(
+            isinstance(z, int | float) and not isinstance(z, bool) and math.isfinite(z)
+            for z in pair)  # fmt: skip
+        if not ok or not pair[0] > last or not abs(pair[1]) <= 0.3:
+            raise InvalidParameter("ground_profile", pair, want)
+        last = pair[0]

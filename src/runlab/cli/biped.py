@@ -124,10 +124,13 @@ def _cmd_robustness(args: argparse.Namespace) -> int:
     from runlab.experiments.outputs import write_outputs
     from runlab.experiments.secer_cinar import robustness
 
+    # An unset flag takes the hardware scenario's value under --disturbance hardware.
+    base = robustness.HARDWARE if args.disturbance == "hardware" else robustness.FULL
+    given = {name: getattr(args, name) for name in ("magnitude", "steps", "gait", "sensors")}
     cfg = robustness.RobustnessConfig(
-        disturbance=args.disturbance, magnitude=args.magnitude, seeds=args.seeds,
-        steps=args.steps, controller=args.controller, speed=args.speed, plant=args.plant,
-        gait=args.gait, sensors=args.sensors, clearance=args.clearance,
+        disturbance=args.disturbance, seeds=args.seeds, controller=args.controller,
+        speed=args.speed, plant=args.plant, clearance=args.clearance,
+        **{k: getattr(base, k) if v is None else v for k, v in given.items()},
     )  # fmt: skip
     with progress(cfg.seeds, "robustness seeds", not args.json) as update:
         result = robustness.run(cfg, progress=update)
@@ -296,22 +299,30 @@ def add_commands(sub) -> None:
                  "the pitch, 100x that in rad/s on their rates), delay (the controller "
                  "sees the state MAGNITUDE ticks old) and sensors (the controller sees "
                  "the estimate from the sensor model at MAGNITUDE times its data-sheet "
-                 "noise).")  # fmt: skip
-    for flag, name, text in (
-        ("--disturbance", "disturbance", "the disturbance"),
+                 "noise). hardware is the hardware scenario, all at once: the designed "
+                 "gait, ATRIAS's torque limits, the sensor model and estimator, one tick of "
+                 "delay, a +-10% model error and unforeseen ground steps of +-MAGNITUDE "
+                 "metres every 2 to 4 strides, 100 strides (its flags' defaults: --magnitude "
+                 "0.05 --steps 100 --gait atrias --sensors mti1).")  # fmt: skip
+    for flag, name, text, kw in (
+        ("--disturbance", "disturbance", "the disturbance", {}),
         ("--magnitude", "magnitude", "its size; model-error: the relative error (0.1 = "
-         "+-10%); ground-step: the step height [m]; push: the impulse [N s]; noise: the "
-         "angle noise's standard "
-         "deviation [rad]; delay: ticks"),
-        ("--seeds", "seeds", "runs (seeds 0 .. N-1)"),
-        ("--steps", "steps", "strides per run"),
-        ("--controller", "controller", "the controller"),
-        ("--speed", "speed", "target apex speed"),
+         "+-10%); ground-step and hardware: the step height [m]; push: the impulse [N s]; "
+         "noise: the angle noise's standard deviation [rad]; delay: ticks; sensors: the "
+         "multiple of the data sheet's noise; hardware's default 0.05", {"default": None}),
+        ("--seeds", "seeds", "runs (seeds 0 .. N-1)", {}),
+        ("--steps", "steps", "strides per run; hardware's default 100", {"default": None}),
+        ("--controller", "controller", "the controller", {}),
+        ("--speed", "speed", "target apex speed", {}),
     ):  # fmt: skip
-        param_flag(rb, flag, RobustnessConfig, name, text)
+        param_flag(rb, flag, RobustnessConfig, name, text, **kw)
     rb.add_argument("--plant", choices=["runlab", "mujoco"], default="runlab", help=PLANT_HELP)
-    rb.add_argument("--gait", choices=list(GAITS), default="paper", help=GAIT_HELP)
-    rb.add_argument("--sensors", choices=list(PRESETS), default="none", help=SENSORS_HELP)
+    rb.add_argument("--gait", choices=list(GAITS), default=None,
+                    help=GAIT_HELP.replace("[default: paper]", "[default: paper; hardware: "
+                                           "atrias]"))  # fmt: skip
+    rb.add_argument("--sensors", choices=list(PRESETS), default=None,
+                    help=SENSORS_HELP.replace("[default: none]", "[default: none; hardware: "
+                                              "mti1]"))  # fmt: skip
     rb.add_argument("--clearance", type=finite("--clearance"), metavar="M",
                     help="the swing foot's clearance [m], in [0, 0.5] (ControllerParams."
                     "clearance) [default: 0.08]")  # fmt: skip

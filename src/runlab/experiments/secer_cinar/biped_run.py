@@ -16,7 +16,7 @@ import numpy as np
 
 from runlab.biped.controller_params import ControllerParams
 from runlab.biped.coordinates import TH
-from runlab.biped.gait import GAITS, Gait, run_gait
+from runlab.biped.gait import GAITS, Gait, run_gait, start_apex
 from runlab.biped.options import SimOptions
 from runlab.biped.params import BipedParams
 from runlab.errors import InvalidParameter
@@ -131,7 +131,8 @@ def targets_for(config: BipedRunConfig,
     if config.schedule == "transient":
         return _transient(config.steps)
     target = ApexState(config.apex_height if gait is None else gait.apex_height, config.speed)
-    return target, [target] * config.steps
+    start = target if gait is None else start_apex(gait, target)
+    return start, [target] * config.steps
 
 
 def run(config: BipedRunConfig = FULL,

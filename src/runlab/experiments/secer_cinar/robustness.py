@@ -26,6 +26,16 @@ The disturbances:
   two ticks late) at ``magnitude`` times the data-sheet noise, bias and quantum, drawn with
   the seed.
 
+- ``hardware``: the hardware scenario (issue 23), everything a built robot meets at once:
+  the designed gait (``gait="atrias"``), ATRIAS's actuator limits (the 600 N m clamp and
+  the motor line, :class:`~runlab.biped.actuators.ActuatorParams`), the sensor model and
+  its estimator at the data sheet (``sensors="mti1"``), one tick of delay on top, a +-10%
+  model error drawn as for ``model-error``, and unforeseen ground: a step of ``+-magnitude``
+  [m] (a random sign; the level a random walk kept within +-0.3 m) every 2 to 4 strides
+  from stride 3 to 8 on, each edge at a nominal apex's COM ``x`` (at most
+  :data:`~runlab.biped.dynamics.GROUND_EDGES` edges; level after them). 100 strides
+  (:data:`HARDWARE`).
+
 ``sensors="mti1"`` puts the sensor model and its estimator under any other disturbance too
 (not with ``noise``, the raw noise it replaces).
 
@@ -52,10 +62,14 @@ from runlab.experiments.result import Result
 from runlab.parameters import choice_param, int_param, is_number, param, validate
 from runlab.units import deg
 
-DISTURBANCES = ("model-error", "ground-step", "push", "noise", "delay", "sensors")
+DISTURBANCES = ("model-error", "ground-step", "push", "noise", "delay", "sensors", "hardware")
 # Largest magnitude per disturbance (the unit is the disturbance's own).
 MAGNITUDE_LIMITS = {"model-error": 0.9, "ground-step": 0.3, "push": 500.0, "noise": 0.1,
-                    "delay": 10.0, "sensors": 100.0}  # fmt: skip
+                    "delay": 10.0, "sensors": 100.0, "hardware": 0.3}  # fmt: skip
+#: The hardware scenario's model error [-] and delay on top of the sensors [ticks].
+HARDWARE_MODEL_ERROR, HARDWARE_DELAY = 0.1, 1
+#: Its strides between ground steps (inclusive), and the stride of the first.
+HARDWARE_GAPS, HARDWARE_FIRST = (2, 4), (3, 8)
 CONTROLLERS = ("momentum", "tslip-vppc")
 
 
@@ -71,7 +85,8 @@ class RobustnessConfig:
         ``model-error``: relative error of the controller's masses and inertia [-] (0.1:
         +-10%); ``ground-step``: the step's height [m]; ``push``: the impulse [N s];
         ``noise``: the angle noise's standard deviation [rad]; ``delay``: ticks (an
-        integer); ``sensors``: the multiple of the data sheet's noise [-].
+        integer); ``sensors``: the multiple of the data sheet's noise [-]; ``hardware``:
+        the height of its ground steps [m].
     seeds : int
         Runs, with seeds ``0 .. seeds - 1``.
     steps : int
@@ -127,9 +142,17 @@ class RobustnessConfig:
         if self.sensors != "none" and self.disturbance == "noise":
             raise InvalidParameter("sensors", self.sensors, "'none' with the raw 'noise' "
                                    "disturbance (the sensor model replaces it)")  # fmt: skip
+        if self.disturbance == "hardware":
+            for name, want in (("gait", "atrias"), ("sensors", "mti1")):
+                if getattr(self, name) != want:
+                    raise InvalidParameter(name, getattr(self, name),
+                                           f"'{want}' in the hardware scenario")
 
 
 FULL = RobustnessConfig()
+#: The hardware scenario: +-5 cm steps, 100 strides, the designed gait, the sensor model.
+HARDWARE = RobustnessConfig(disturbance="hardware", magnitude=0.05, steps=100, gait="atrias",
+                            sensors="mti1")  # fmt: skip
 FAST = RobustnessConfig(disturbance="ground-step", magnitude=0.05, seeds=2, steps=12)
 
 
@@ -150,7 +173,7 @@ def _run(cfg: RobustnessConfig, model: BipedParams, options=None, seed: int = 0)
     ``cfg.sensors``, their noise drawn with ``seed``)."""
     from runlab import biped
     from runlab.biped import ControllerParams, PlanarBiped, SimOptions
-    from runlab.biped.gait import gait_controller, start_legs
+    from runlab.biped.gait import gait_controller, start_apex, start_legs
     from runlab.biped.sensors import preset
     from runlab.slip.params import ApexState
 
@@ -165,7 +188,7 @@ def _run(cfg: RobustnessConfig, model: BipedParams, options=None, seed: int = 0)
     ctrl = gait_controller(PlanarBiped(model), targets, gait, cfg.controller, params)
     plant = PlanarBiped(cfg.robot)
     return biped.run(plant, targets, controller=ctrl, options=options,
-                     leg_length=start_legs(plant, gait))
+                     start=start_apex(gait, targets[0]), leg_length=start_legs(plant, gait))
 
 
 def run_one(cfg: RobustnessConfig, seed: int) -> dict:
@@ -194,6 +217,15 @@ def run_one(cfg: RobustnessConfig, seed: int) -> dict:
         t = apexes[k][0] + phase * (apexes[k + 1][0] - apexes[k][0])
         r = _run(cfg, cfg.robot, SimOptions(push_time=t, push_impulse=impulse), seed)
         extra = {"push_stride": k, "push_impulse_Ns": impulse, "push_time_s": t}
+    elif cfg.disturbance == "hardware":
+        from runlab.biped.actuators import ActuatorParams
+
+        edges = hardware_ground(cfg, seed)
+        options = SimOptions(actuators=ActuatorParams(), sensor_delay=HARDWARE_DELAY,
+                             ground_profile=edges)  # fmt: skip
+        r = _run(cfg, model_error(cfg.robot, HARDWARE_MODEL_ERROR, seed), options, seed)
+        extra = {"ground_edges": [list(e) for e in edges],
+                 "peak_torque_Nm": float(np.max(np.abs(r.sim.tau))) if len(r.sim.tau) else 0.0}
     elif cfg.disturbance == "delay":
         r, extra = _run(cfg, cfg.robot, SimOptions(sensor_delay=int(cfg.magnitude)), seed), {}
     else:
@@ -219,6 +251,26 @@ def ground_step(steps: int, magnitude: float, seed: int) -> tuple[int, float]:
     rng = np.random.default_rng(seed)
     k = int(rng.integers(5, steps - 4)) if steps >= 10 else steps // 2
     return k, float(rng.choice([-1.0, 1.0]) * magnitude)
+
+
+def hardware_ground(cfg: RobustnessConfig, seed: int) -> tuple[tuple[float, float], ...]:
+    """The seed's ground in the hardware scenario: ``(x, height)`` edges [m]
+    (:attr:`~runlab.biped.options.SimOptions.ground_profile`) at the nominal run's apexes."""
+    from runlab.biped.dynamics import GROUND_EDGES
+
+    rng = np.random.default_rng([int(seed), 0x6A7D])
+    apexes = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps, cfg.robot,
+                             cfg.plant, cfg.gait, cfg.clearance)  # fmt: skip
+    k = int(rng.integers(HARDWARE_FIRST[0], HARDWARE_FIRST[1] + 1))
+    edges, level = [], 0.0
+    while k < len(apexes) - 1 and len(edges) < GROUND_EDGES:
+        sign = float(rng.choice([-1.0, 1.0]))
+        if abs(level + sign * cfg.magnitude) > MAGNITUDE_LIMITS["hardware"] + 1e-12:
+            sign = -sign  # the walk turns back at +-0.3 m
+        level += sign * cfg.magnitude
+        edges.append((apexes[k][1], level))
+        k += int(rng.integers(HARDWARE_GAPS[0], HARDWARE_GAPS[1] + 1))
+    return tuple(edges)
 
 
 def push(steps: int, magnitude: float, seed: int) -> tuple[int, float, float]:
@@ -279,7 +331,7 @@ def plot(result: Result) -> dict:
 
 #: The unit of each disturbance's magnitude, for labels.
 UNITS = {"model-error": "", "ground-step": " m", "push": " N s", "noise": " rad",
-         "delay": " ticks", "sensors": "x data sheet"}  # fmt: skip
+         "delay": " ticks", "sensors": "x data sheet", "hardware": " m steps"}  # fmt: skip
 
 
 def survival_figure(summaries: list[dict]):
