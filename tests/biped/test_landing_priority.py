@@ -13,7 +13,12 @@ from runlab import biped
 from runlab.biped import BipedParams, ControllerParams, PlanarBiped, SimOptions, kernel
 from runlab.biped.actuators import NO_LIMITS, ActuatorParams
 from runlab.biped.dynamics import FLIGHT
-from runlab.biped.landing import landing_force, landing_guard, predicted_touchdown
+from runlab.biped.landing import (
+    landing_force,
+    landing_forces,
+    landing_guard,
+    predicted_touchdown,
+)
 from runlab.biped.priority import PRIMARY_WEIGHT, limited_solve, torque_box
 from runlab.biped.run import default_controller
 from runlab.slip.params import ApexState
@@ -63,6 +68,48 @@ def test_the_guard_loads_the_landing_foot_with_the_least_change():
     tau = tau0.copy()
     assert not landing_guard(tau, q, v, leg, TAB, feet, Jfeet, 1e-4, f_min)
     assert np.array_equal(tau, tau0)
+
+
+@HYP
+@given(st.lists(st.floats(-150, 150), min_size=4, max_size=4), st.floats(0.3, 1.0))
+def test_the_guard_lands_the_foot_inside_the_friction_cone(tau0, mu):
+    """With ``mu``, the force right after the impact (the landing-force map, checked against
+    the plastic impact and the pinned dynamics in the test above) ends loaded and inside
+    ``|lambda_x| <= mu lambda_y``: on the cone's edge when it was outside, untouched when it
+    was inside and loaded. The other leg's torques never change."""
+    q, v, leg = _pre_touchdown_state()
+    T = kernel.all_terms(q, v, TAB)
+    feet, Jfeet = T[6], T[7]
+    f_min = 0.1 * ROBOT.total_mass * ROBOT.params.gravity
+    tau0 = np.array(tau0)
+    before = landing_forces(tau0, q, v, leg, TAB)
+    tau = tau0.copy()
+    changed = landing_guard(tau, q, v, leg, TAB, feet, Jfeet, 1e-3, f_min, 0.0, mu)
+    lx, ly = landing_forces(tau, q, v, leg, TAB)
+    assert ly >= f_min * (1 - 1e-9)
+    assert abs(lx) <= mu * ly * (1 + 1e-9) + 1e-9
+    inside = before[1] >= f_min and abs(before[0]) <= mu * before[1]
+    assert changed == (not inside)
+    if inside:
+        assert np.array_equal(tau, tau0)
+    elif before[1] >= f_min:  # only the tangential part was out: it meets the cone's edge
+        assert abs(lx) == pytest.approx(mu * ly, rel=1e-7)
+    other = [2 * (1 - leg), 2 * (1 - leg) + 1]
+    assert np.array_equal(tau[other], tau0[other])
+
+
+def test_the_guard_acts_on_the_ground_the_controller_believes():
+    """A foot falling onto a level the controller has learnt: the guard fires within the
+    window above that level, and also at or below it while the controller still flies (a
+    contact not yet detected), never above the window."""
+    q, v, leg = _pre_touchdown_state()
+    T = kernel.all_terms(q, v, TAB)
+    feet, Jfeet = T[6], T[7]
+    y = feet[leg, 1]
+    assert predicted_touchdown(feet, Jfeet, v, leg, 1e-3, 0.0)
+    assert not predicted_touchdown(feet, Jfeet, v, leg, 1e-3, y - 0.05)  # 5 cm above it
+    assert predicted_touchdown(feet, Jfeet, v, leg, 1e-3, y + 0.05)  # below a raised level
+    assert not predicted_touchdown(feet, Jfeet, -v, leg, 1e-3, y + 0.05)  # rising: no
 
 
 @pytest.mark.parametrize("speed", [4.0])
