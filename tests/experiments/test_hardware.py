@@ -4,6 +4,7 @@ velocity that lets a controller act on a sample a tick old at a touchdown."""
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import json
 
 import numpy as np
@@ -76,10 +77,9 @@ def test_the_hardware_ground_is_seeded_steps_every_few_strides():
         ks = [apexes.index(x) for x, _ in edges]  # every edge at a nominal apex
         assert rb.HARDWARE_FIRST[0] <= ks[0] <= rb.HARDWARE_FIRST[1]
         assert all(rb.HARDWARE_GAPS[0] <= b - a <= rb.HARDWARE_GAPS[1]
-                   for a, b in zip(ks, ks[1:], strict=False))  # fmt: skip
+                   for a, b in itertools.pairwise(ks))  # fmt: skip
         levels = [0.0] + [h for _, h in edges]
-        assert all(abs(abs(b - a) - 0.05) < 1e-12 for a, b in zip(levels, levels[1:],
-                                                                  strict=False))  # fmt: skip
+        assert all(abs(abs(b - a) - 0.05) < 1e-12 for a, b in itertools.pairwise(levels))
         assert max(abs(h) for h in levels) <= 0.3 + 1e-12
         SimOptions(ground_profile=edges)  # a valid ground
 
@@ -120,3 +120,20 @@ def test_the_hardware_cli_takes_the_scenarios_defaults(tmp_path, capsys):
                "--seeds", "1", "--out", str(tmp_path)])  # fmt: skip
     assert rc != 0
     assert "gait" in capsys.readouterr().err
+
+
+def test_a_controller_on_the_estimate_lands_within_its_margin():
+    """The estimated foot's height above the believed ground carries the estimate's errors:
+    with the exact-state guard (no margin) seed 1 at the data sheet bounces off at a
+    touchdown (``no_apex``, stride 38); with the sensor model's 3 mm margin it runs on."""
+    from runlab.biped.sensors import MTI1, SensorModel, controller_params
+
+    params = ControllerParams(clearance=0.1)
+    assert controller_params(params, SensorModel()) is params  # off: unchanged
+    assert controller_params(params, MTI1).landing_margin == MTI1.landing_margin == 0.003
+    assert controller_params(params, MTI1).clearance == 0.1
+    cfg = rb.RobustnessConfig(disturbance="sensors", magnitude=1.0, steps=40)
+    assert not rb.run_one(cfg, 1)["fell"]
+    none = dataclasses.replace(MTI1, landing_margin=0.0)
+    r = rb._run(cfg, cfg.robot, SimOptions(sensors=none, sensor_seed=1), 1)
+    assert r.fell and r.failure.reason == "no_apex"

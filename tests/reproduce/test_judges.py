@@ -352,6 +352,44 @@ def test_down_force_judge():
     assert studies_s2._down_judge(_down({}), False).status == "differs"
 
 
+# ------------------------------------------------------------------ hardware (issue 23)
+def _hardware(survived: int, fell_speed: float | None = None, transient_fell: bool = False):
+    from runlab.reproduce import studies_hardware as sh
+
+    out = {}
+    s600, s1210 = sh._speeds(True)
+    for cap, speeds in ((600.0, s600), (1210.0, s1210)):
+        for v in speeds:
+            runs = [{"controller": c, "fell": v == fell_speed, "peak_torque_Nm": 0.9 * cap}
+                    for c in sh.CONTROLLERS]  # fmt: skip
+            out[f"envelope|{cap:g}|{v:g}"] = {"runs": runs,
+                                              "peak_torque_Nm": {"paper": [1400.0],
+                                                                 "atrias": [500.0]}}
+    for c in sh.CONTROLLERS:
+        out[f"fig5|{c}"] = {"steps_completed": 3 if transient_fell else 4,
+                            "fell": transient_fell, "failure_reason": None}
+    for key, *_ in sh.CASES:
+        for c in sh.CONTROLLERS:
+            for h in sh.CLEARANCES:
+                runs = [{"fell": i >= survived, "max_pitch_deg": 5.0} for i in range(2)]
+                out[sh._label(key, c, h)] = {"survived": survived, "seeds": 2, "runs": runs}
+    return out
+
+
+def test_hardware_judge():
+    from runlab.reproduce import studies_hardware as sh
+
+    v = sh._hardware_judge(_hardware(2), True)
+    assert v.status == "holds" and len(v.claims) == 3 + len(sh.CASES)
+    assert len(v.table["rows"]) == 3 + len(sh.CASES)
+    short = sh._hardware_judge(_hardware(1), True)
+    assert short.status == "falls-short" and "1 of 2 seeds" in short.why
+    assert sum(c.status == "holds" for c in short.claims) == 3  # the envelope still holds
+    torque = sh._hardware_judge(_hardware(2, fell_speed=2.0), True)
+    assert torque.status == "falls-short" and "0 of 1 speeds" in torque.why
+    assert sh._hardware_judge(_hardware(2, transient_fell=True), True).status == "falls-short"
+
+
 # ------------------------------------------------------------------ every judge is tested
 def test_every_study_judge_is_tested_here():
     import inspect

@@ -429,6 +429,7 @@ class SlipEmbeddingController:
         P[PROG.apex_pending] = self._apex_pending
         P[PROG.landing_window] = p.landing_window
         P[PROG.landing_force] = self._landing_force
+        P[PROG.landing_margin] = p.landing_margin
         P[PROG.act : PROG.act + 4] = self._act
         P[PROG.land_speed] = p.land_speed
         return task_law.program(P, Qc, Qt, plan.dense())

@@ -65,6 +65,11 @@ class ControllerParams:
     landing_load : float
         Ground force the held torque must give right after the impact, as a fraction of
         the body weight [-].
+    landing_margin : float
+        The landing guard's look-ahead also covers a foot this high above the ground the
+        controller believes [m]: the uncertainty of an estimated foot height (a controller
+        acting on a state estimate; :func:`runlab.biped.sensors.controller_params` sets it
+        from the sensor model). 0 (default): the state is known exactly.
     replan : bool
         Re-plan the stance at a touchdown far from the plan's (ground the controller was
         not told of): a SLIP stance from the measured touchdown state, with the leg's
@@ -103,6 +108,7 @@ class ControllerParams:
     dx_limit: float = param(0.15, unit="m", lo=0.0, hi=0.5)
     landing_window: float = param(1e-3, unit="s", lo=0.0, hi=0.05)
     landing_load: float = param(0.1, unit="-", lo=0.0, hi=2.0)
+    landing_margin: float = param(0.0, unit="m", lo=0.0, hi=0.05)
     replan: bool = bool_param(True)
     replan_height: float = param(0.005, unit="m", lo=0.0, hi=1.0)
     replan_speed: float = param(0.15, unit="m/s", lo=0.0, hi=100.0)

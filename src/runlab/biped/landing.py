@@ -13,16 +13,16 @@ leg's two torques that brings it to ``f_min``. The force is affine in the torque
 change is exact for that state: ``dtau = (f_min - lambda_y) g / |g|^2`` with
 ``g = d lambda_y / d tau`` over the leg's joints.
 
-The same look-ahead holds at or below the believed level while the foot falls: a contact
-the controller has not detected yet (the sensor model sees it two ticks late), or ground
-lower than believed. With a friction coefficient ``mu`` (the controller's
-``command_friction``) the guard also keeps the landing force inside ``|lambda_x| <= mu
-lambda_y``: where the loaded force is outside, the leg's two torques, which set both of
-its components, move it to the cone's edge (a 2x2 solve of the same affine map). A flight
-torque pushing a pinned foot sideways is the hardware scenario's first failure (friction
-exceeded at a touchdown; measured, 10 seeds x 100 strides: momentum 3/10 -> 7/10,
-TSLIP-VPPC 3/10 -> 8/10). On level ground with exact sensing no run changes (the force is
-inside the cone wherever the guard looks).
+The same look-ahead holds at or below the believed level while the foot falls: ground
+lower than believed, or a foot the estimate puts at or under the level. With a friction
+coefficient ``mu`` (the controller's ``command_friction``) the guard also keeps the landing
+force inside ``|lambda_x| <= mu lambda_y``: where the loaded force is outside, the leg's two
+torques, which set both of its components, move it to the cone's edge (a 2x2 solve of the
+same affine map). The last flight torque, held into the stance, pushing the pinned foot
+sideways was the hardware scenario's first failure (friction exceeded at a touchdown;
+measured, 10 seeds x 100 strides: momentum 3/10 -> 7/10, TSLIP-VPPC 3/10 -> 8/10). On
+level ground with exact sensing no run changes (the force is inside the cone wherever the
+guard looks).
 """
 
 from __future__ import annotations

@@ -41,6 +41,7 @@ PROG = layout(
     apex_pending=1,  # the apex update is still to come
     landing_window=1,  # [s]
     landing_force=1,  # [N]
+    landing_margin=1,  # [m]
     act=4,  # the controller's actuator model, ActuatorParams.as_array()
     land_speed=1,  # [m/s]
     ground=1,  # [m] the ground level the controller believes (plans are relative to it)

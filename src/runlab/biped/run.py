@@ -157,7 +157,10 @@ def run(
         raise TypeError(f"options must be a SimOptions or None, got {type(options).__name__}")
     opt = options or SimOptions()
     if controller is None or isinstance(controller, ControllerParams):
-        controller = default_controller(robot, targets, controller, dynamics=opt.dynamics)
+        from runlab.biped.sensors import controller_params
+
+        params = controller_params(controller or ControllerParams(), opt.sensors)
+        controller = default_controller(robot, targets, params, dynamics=opt.dynamics)
     start = start or targets[0]
     q0, v0 = initial_state(robot, start, leg_length)
     steps = len(targets)

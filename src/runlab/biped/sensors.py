@@ -78,6 +78,14 @@ class SensorModel:
     unmodeled_accel : float
         Estimator: the least acceleration noise its prediction assumes (impacts, vibration,
         misalignment), per sample [m/s^2].
+    landing_margin : float
+        Controller: the height above the ground it believes within which its landing guard
+        acts on the estimated foot [m] (``ControllerParams.landing_margin``, set by
+        :func:`controller_params`). The believed ground is the estimated stance foot's
+        height at the last touchdown, so the estimated foot's height above it carries the
+        estimate's errors of two stances; the swing foot lands at about 0.3 m/s, which a
+        1 ms look-ahead sees only 0.3 mm ahead. Measured at 2 m/s, 10 seeds x 50 strides,
+        momentum: 0 m (the exact-state guard) 9/10 at the data sheet, 3 mm 10/10.
     """
 
     enabled: bool = bool_param(False)
@@ -101,6 +109,7 @@ class SensorModel:
     odometry_sd: float = param(0.2, unit="m/s", lo=0.0, lo_open=True, hi=10.0)
     contact_settle: int = int_param(1, lo=1, hi=100, unit="ticks")
     unmodeled_accel: float = param(0.2, unit="m/s^2", lo=0.0, hi=100.0)
+    landing_margin: float = param(0.003, unit="m", lo=0.0, hi=0.05, source="runlab: measured")
 
     def __post_init__(self) -> None:
         validate(self)
@@ -128,6 +137,17 @@ class SensorModel:
                 "accel_bias_sd_m_per_s2": self.scale * self.accel_bias,
                 "encoder_quantum_rad": self.quantum,
                 "contact_delay_ticks": self.contact_delay}  # fmt: skip
+
+
+def controller_params(params, model: SensorModel):
+    """``params`` (:class:`~runlab.biped.controller_params.ControllerParams`) for a controller
+    acting on ``model``'s estimate: with its landing guard's margin; unchanged when the
+    model is off."""
+    import dataclasses
+
+    if not model.enabled:
+        return params
+    return dataclasses.replace(params, landing_margin=model.landing_margin)
 
 
 NO_SENSORS = SensorModel()

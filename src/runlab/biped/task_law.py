@@ -218,7 +218,8 @@ def torque(prog, t, q, v, mode, terms, tab):
         tau = limited_solve(A, wdd - b, v, P[PROG.act:PROG.act + 4])[0]
     if mode == FLIGHT and P[PROG.landing_window] > 0.0:
         landing_guard(tau, q, v, prim, tab, feet, Jfeet, P[PROG.landing_window],
-                      P[PROG.landing_force], P[PROG.ground], P[PROG.friction])  # fmt: skip
+                      P[PROG.landing_force], P[PROG.ground] + P[PROG.landing_margin],
+                      P[PROG.friction])  # fmt: skip
     return tau, base
 
 

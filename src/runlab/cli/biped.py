@@ -126,10 +126,11 @@ def _cmd_robustness(args: argparse.Namespace) -> int:
 
     # An unset flag takes the hardware scenario's value under --disturbance hardware.
     base = robustness.HARDWARE if args.disturbance == "hardware" else robustness.FULL
-    given = {name: getattr(args, name) for name in ("magnitude", "steps", "gait", "sensors")}
+    given = {name: getattr(args, name)
+             for name in ("magnitude", "steps", "gait", "sensors", "clearance")}
     cfg = robustness.RobustnessConfig(
         disturbance=args.disturbance, seeds=args.seeds, controller=args.controller,
-        speed=args.speed, plant=args.plant, clearance=args.clearance,
+        speed=args.speed, plant=args.plant,
         **{k: getattr(base, k) if v is None else v for k, v in given.items()},
     )  # fmt: skip
     with progress(cfg.seeds, "robustness seeds", not args.json) as update:
@@ -303,7 +304,7 @@ def add_commands(sub) -> None:
                  "gait, ATRIAS's torque limits, the sensor model and estimator, one tick of "
                  "delay, a +-10% model error and unforeseen ground steps of +-MAGNITUDE "
                  "metres every 2 to 4 strides, 100 strides (its flags' defaults: --magnitude "
-                 "0.05 --steps 100 --gait atrias --sensors mti1).")  # fmt: skip
+                 "0.05 --steps 100 --gait atrias --sensors mti1 --clearance 0.2).")  # fmt: skip
     for flag, name, text, kw in (
         ("--disturbance", "disturbance", "the disturbance", {}),
         ("--magnitude", "magnitude", "its size; model-error: the relative error (0.1 = "
@@ -325,7 +326,7 @@ def add_commands(sub) -> None:
                                               "mti1]"))  # fmt: skip
     rb.add_argument("--clearance", type=finite("--clearance"), metavar="M",
                     help="the swing foot's clearance [m], in [0, 0.5] (ControllerParams."
-                    "clearance) [default: 0.08]")  # fmt: skip
+                    "clearance) [default: 0.08; hardware: 0.2]")  # fmt: skip
     add_output_args(rb)
 
     from runlab.experiments.secer_cinar.envelope import EnvelopeConfig

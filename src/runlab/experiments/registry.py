@@ -90,6 +90,7 @@ STUDIES: dict[str, Study] = {s.name: s for s in (
     Study("fig5-compare", SECER_CINAR, _SC + "fig5_compare", "biped_compare"),
     Study("robustness", SECER_CINAR, _SC + "robustness", "biped_robustness"),
     Study("plant-compare", SECER_CINAR, _SC + "plant_compare", "biped_plants"),
+    Study("envelope", SECER_CINAR, _SC + "envelope", "biped_envelope"),
     Study("accelerate", ENGLSBERGER, _EN + "accelerate", "bid_accelerate"),
     Study("joystick", ENGLSBERGER, _EN + "joystick", "bid_joystick"),
     Study("push-x", ENGLSBERGER, _EN + "push", "bid_push_x", _push("x")),

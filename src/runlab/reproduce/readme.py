@@ -23,6 +23,7 @@ BEGIN, END = "<!-- results:begin -->", "<!-- results:end -->"
 #: ``study -> table titles (prefixes)`` that the README shows beside the overview.
 README_TABLES = {
     "s1-fig5": ("The 50-step transient under each reading", "Less postural deviation?"),
+    "s1-hardware": ("Survivors",),
     "s2-stepping-stones": ("Courses crossed",),
 }
 

@@ -19,13 +19,13 @@ from pathlib import Path
 from typing import Any
 
 from runlab.errors import InvalidParameter
-from runlab.reproduce import studies_beyond, studies_s1, studies_s2
+from runlab.reproduce import studies_beyond, studies_hardware, studies_s1, studies_s2
 from runlab.reproduce.point import PointConfig, rerun_call
 from runlab.reproduce.study import Part, ReportStudy, Verdict
 
 #: Every study of the report, in its order.
-STUDIES: tuple[ReportStudy, ...] = (studies_s1.STUDIES + studies_s2.STUDIES
-                                     + studies_beyond.STUDIES)
+STUDIES: tuple[ReportStudy, ...] = (studies_s1.STUDIES + studies_hardware.STUDIES
+                                     + studies_s2.STUDIES + studies_beyond.STUDIES)
 #: Their names (``data-study``).
 NAMES: tuple[str, ...] = tuple(s.name for s in STUDIES)
 POINT_MODULE = "runlab.reproduce.point"

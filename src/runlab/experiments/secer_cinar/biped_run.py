@@ -143,12 +143,14 @@ def run(config: BipedRunConfig = FULL,
     from runlab import biped
     from runlab.biped import PlanarBiped
     from runlab.biped.gait import gait_controller, start_legs
+    from runlab.biped.sensors import controller_params
 
     gait = gait_for(config)
     start, targets = targets_for(config, gait)
     robot = PlanarBiped(config.robot)
     wall0 = time.perf_counter()
-    ctrl = gait_controller(robot, targets, gait, config.strategy, config.controller,
+    params = controller_params(config.controller, config.sim.sensors)  # acting on an estimate
+    ctrl = gait_controller(robot, targets, gait, config.strategy, params,
                            config.sim.dynamics, config.vpp_above, config.apex_replan)
     r = biped.run(robot, targets, controller=ctrl, options=config.sim, start=start,
                   progress=progress, leg_length=start_legs(robot, gait))  # fmt: skip

@@ -33,8 +33,8 @@ The disturbances:
   model error drawn as for ``model-error``, and unforeseen ground: a step of ``+-magnitude``
   [m] (a random sign; the level a random walk kept within +-0.3 m) every 2 to 4 strides
   from stride 3 to 8 on, each edge at a nominal apex's COM ``x`` (at most
-  :data:`~runlab.biped.dynamics.GROUND_EDGES` edges; level after them). 100 strides
-  (:data:`HARDWARE`).
+  :data:`~runlab.biped.options.GROUND_EDGES` edges; level after them). 100 strides, the
+  swing clearance 0.2 m (:data:`HARDWARE`).
 
 ``sensors="mti1"`` puts the sensor model and its estimator under any other disturbance too
 (not with ``noise``, the raw noise it replaces).
@@ -150,9 +150,10 @@ class RobustnessConfig:
 
 
 FULL = RobustnessConfig()
-#: The hardware scenario: +-5 cm steps, 100 strides, the designed gait, the sensor model.
+#: The hardware scenario: +-5 cm steps, 100 strides, the designed gait, the sensor model,
+#: the swing foot lifted 0.2 m (the 0.08 m default trips on unseen steps up).
 HARDWARE = RobustnessConfig(disturbance="hardware", magnitude=0.05, steps=100, gait="atrias",
-                            sensors="mti1")  # fmt: skip
+                            sensors="mti1", clearance=0.2)  # fmt: skip
 FAST = RobustnessConfig(disturbance="ground-step", magnitude=0.05, seeds=2, steps=12)
 
 
@@ -174,7 +175,7 @@ def _run(cfg: RobustnessConfig, model: BipedParams, options=None, seed: int = 0)
     from runlab import biped
     from runlab.biped import ControllerParams, PlanarBiped, SimOptions
     from runlab.biped.gait import gait_controller, start_apex, start_legs
-    from runlab.biped.sensors import preset
+    from runlab.biped.sensors import controller_params, preset
     from runlab.slip.params import ApexState
 
     options = dataclasses.replace(options or SimOptions(), plant=cfg.plant)
@@ -185,6 +186,7 @@ def _run(cfg: RobustnessConfig, model: BipedParams, options=None, seed: int = 0)
     targets = [ApexState(gait.apex_height, cfg.speed)] * cfg.steps
     params = ControllerParams() if cfg.clearance is None else ControllerParams(
         clearance=cfg.clearance)
+    params = controller_params(params, options.sensors)  # acting on an estimate
     ctrl = gait_controller(PlanarBiped(model), targets, gait, cfg.controller, params)
     plant = PlanarBiped(cfg.robot)
     return biped.run(plant, targets, controller=ctrl, options=options,
@@ -256,7 +258,7 @@ def ground_step(steps: int, magnitude: float, seed: int) -> tuple[int, float]:
 def hardware_ground(cfg: RobustnessConfig, seed: int) -> tuple[tuple[float, float], ...]:
     """The seed's ground in the hardware scenario: ``(x, height)`` edges [m]
     (:attr:`~runlab.biped.options.SimOptions.ground_profile`) at the nominal run's apexes."""
-    from runlab.biped.dynamics import GROUND_EDGES
+    from runlab.biped.options import GROUND_EDGES
 
     rng = np.random.default_rng([int(seed), 0x6A7D])
     apexes = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps, cfg.robot,
