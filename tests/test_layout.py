@@ -7,6 +7,7 @@ import pytest
 from numba import njit
 
 from runlab.biped.loop import CFG, STATE
+from runlab.biped.options import GROUND_EDGES
 from runlab.biped.program import PROG, SLOT
 from runlab.layout import codes, layout
 
@@ -21,7 +22,7 @@ def test_fields_follow_each_other_in_declaration_order():
 def test_the_shipped_layouts_cover_their_arrays_without_overlap():
     for lay, sizes in ((PROG, {"lo_c": 2, "lo_v": 2, "foot": 2, "act": 4}),
                        (SLOT, {"swing": 3, "blend": 2}), (STATE, {"anchor": 2}),
-                       (CFG, {"act": 4, "ground": 2})):  # fmt: skip
+                       (CFG, {"act": 4, "ground": 2 * GROUND_EDGES})):  # fmt: skip
         starts = [getattr(lay, f) for f in lay._fields if f != "size"]
         widths = [sizes.get(f, 1) for f in lay._fields if f != "size"]
         covered = sorted(i for s, w in zip(starts, widths, strict=True) for i in range(s, s + w))

@@ -20,11 +20,10 @@ NOT_MET: dict[str, str] = {
 pytestmark = pytest.mark.slow
 
 
-def _cases():
-    for case in sh.CASES:
-        marks = ([pytest.mark.xfail(strict=True, reason=f"not met: {NOT_MET[case[0]]}")]
-                 if case[0] in NOT_MET else [])  # fmt: skip
-        yield pytest.param(case, id=case[0], marks=marks)
+def _cases() -> list:
+    return [pytest.param(case, id=case[0], marks=[pytest.mark.xfail(
+        strict=True, reason=f"not met: {NOT_MET[case[0]]}")] if case[0] in NOT_MET else [])
+        for case in sh.CASES]  # fmt: skip
 
 
 @pytest.mark.parametrize("case", _cases())
