@@ -69,7 +69,8 @@ def landing_guard(tau, q, v, leg, tab, feet, Jfeet, window, f_min, ground=0.0, m
     if not predicted_touchdown(feet, Jfeet, v, leg, window, ground):
         return False
     changed = False
-    lam = landing_force(tau, q, v, leg, tab)
+    L = landing_forces(tau, q, v, leg, tab)
+    lam = L[1]
     if lam < f_min:  # the smallest change that loads the foot
         g = np.zeros(2)
         trial = tau.copy()
@@ -87,7 +88,8 @@ def landing_guard(tau, q, v, leg, tab, feet, Jfeet, window, f_min, ground=0.0, m
         changed = True
     if not mu > 0.0:
         return changed
-    L = landing_forces(tau, q, v, leg, tab)
+    if changed:
+        L = landing_forces(tau, q, v, leg, tab)
     ly = max(L[1], f_min)
     if abs(L[0]) <= mu * ly:
         return changed

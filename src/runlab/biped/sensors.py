@@ -31,7 +31,7 @@ the estimator sees contact late.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -143,11 +143,9 @@ def controller_params(params, model: SensorModel):
     """``params`` (:class:`~runlab.biped.controller_params.ControllerParams`) for a controller
     acting on ``model``'s estimate: with its landing guard's margin; unchanged when the
     model is off."""
-    import dataclasses
-
     if not model.enabled:
         return params
-    return dataclasses.replace(params, landing_margin=model.landing_margin)
+    return replace(params, landing_margin=model.landing_margin)
 
 
 NO_SENSORS = SensorModel()
