@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from runlab import biped
@@ -40,21 +41,74 @@ def test_replanning_never_fires_undisturbed(controller, plain):
     assert len(errs) >= 7 and max(errs) < 0.2 * ControllerParams().replan_speed
 
 
+def _stance_time(run, k: int, phase: float) -> float:
+    """``phase`` of the way through stride ``k``'s stance."""
+    ev = run.sim.events
+    td = [t for t, name, _ in ev if name == "touchdown"][k]
+    lo = next(t for t, name, _ in ev if name == "liftoff" and t > td)
+    return td + phase * (lo - td)
+
+
 @pytest.mark.parametrize("impulse", [40.0, -40.0])
-@pytest.mark.parametrize(("phase", "where"), [(0.2, "flight"), (0.9, "speed")])
-def test_replanning_fires_after_a_push(impulse, phase, where, plain):
-    """A push before the apex decision re-plans the stride there (``"flight"``: a new
-    touchdown angle and stance plan from the measured state); one after it re-plans the
-    stance at the touchdown (``"speed"``). Once, and only after the push."""
+@pytest.mark.parametrize("phase", [0.2, 0.9])
+def test_replanning_fires_after_a_flight_push(impulse, phase, plain):
+    """A push in flight, before the apex decision (phase 0.2) or after it (0.9), re-plans
+    the flight at the next control tick (a new touchdown angle and stance plan from the
+    measured state). Once, and only after the push.
+
+    Past the apex the apex decision is taken again (``stride_replan``; ``stride`` keeps the
+    stride's first). It sees the trunk the push turned (a push at the hip has a moment
+    about the COM), and the foot placement answers it: a trunk turned forward (pitch rate
+    up) moves the foot back (dx_u down), and the other way."""
     t_push = _flight_time(plain, 3, phase)
     r = biped.run(ROBOT, TARGETS, options=SimOptions(push_time=t_push, push_impulse=impulse))
     replans = r.sim.records["replan_trigger"]
-    assert [w for _, w in replans] == [where]
-    assert replans[0][0] > t_push
-    if where == "speed":
-        td = next(t for t, name, _ in r.sim.events if name == "touchdown" and t > t_push)
-        assert replans[0][0] == pytest.approx(td) and r.sim.records["replan"]
-    # Off, the same push is met by the old plan.
-    off = biped.run(ROBOT, TARGETS, controller=ControllerParams(replan=False),
-                    options=SimOptions(push_time=t_push, push_impulse=impulse))  # fmt: skip
-    assert off.sim.records["replan_trigger"] == [] and off.sim.records["replan"] == []
+    assert [w for _, w in replans] == ["flight"]
+    assert t_push < replans[0][0] <= t_push + 2e-3
+    assert not r.fell
+    again = r.sim.records["stride_replan"]
+    if phase < 0.5:
+        assert again == []
+        # Off, the same push is met by the old plan.
+        off = biped.run(ROBOT, TARGETS, controller=ControllerParams(replan=False),
+                        options=SimOptions(push_time=t_push, push_impulse=impulse))  # fmt: skip
+        assert off.sim.records["replan_trigger"] == [] and off.sim.records["replan"] == []
+        return
+    assert len(again) == 1 and len(r.strides) == len(plain.strides)
+    first = next(s for s in r.strides if t_push - 0.3 < s.t_apex < t_push)
+    dw = again[0].pitch_rate - first.pitch_rate
+    assert abs(dw) > 0.5  # rad/s
+    assert np.sign(again[0].dx_u - first.dx_u) == -np.sign(dw)
+
+
+@pytest.mark.parametrize("impulse", [40.0, -40.0])
+def test_replanning_fires_after_a_stance_push(impulse, plain):
+    """A push mid-stance re-plans the rest of the stance at the next tick (``"stance"``),
+    once; the robot runs on. Without it, the stance tracks the old plan against the push."""
+    t_push = _stance_time(plain, 3, 0.5)
+    r = biped.run(ROBOT, TARGETS, options=SimOptions(push_time=t_push, push_impulse=impulse))
+    replans = r.sim.records["replan_trigger"]
+    assert replans and replans[0][1] == "stance"
+    assert t_push < replans[0][0] <= t_push + 2e-3
+    assert [w for _, w in replans].count("stance") == 1
+    assert not r.fell
+
+
+@pytest.mark.parametrize("case", ["model-error", "sensors-3x"])
+def test_the_push_watch_does_not_fire_on_other_disturbances(case):
+    """A +-20% model error (the seed whose stance COM velocity strays furthest during the
+    touchdown's blend) and the sensor model at 3x its noise are not pushes: neither watch
+    fires on them."""
+    from runlab.experiments.secer_cinar import robustness as rb
+
+    cfg = rb.RobustnessConfig(steps=12, clearance=0.2)
+    if case == "model-error":
+        r = rb._run(cfg, rb.model_error(cfg.robot, 0.2, 1), SimOptions(), 1)
+    else:
+        from runlab.biped.sensors import SensorModel
+
+        opt = SimOptions(sensors=SensorModel(enabled=True, scale=3.0), sensor_seed=1)
+        r = rb._run(cfg, cfg.robot, opt, 1)
+    assert not r.fell
+    whys = [w for _, w in r.sim.records["replan_trigger"]]
+    assert "flight" not in whys and "stance" not in whys

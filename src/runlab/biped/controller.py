@@ -130,12 +130,14 @@ class SlipEmbeddingController:
         self._ground = 0.0
         # The last touchdown's COM velocity off its plan's [m/s] (the push re-plan's trigger).
         self._last_off = 0.0
+        # Whether this stance may still be re-planned on a push (task_law.replan_due).
+        self._stance_watch = False
 
     # ---------------------------------------------------------------- planning
     def _plan_stride(self, t: float, c: np.ndarray, cv: np.ndarray, th: float,
-                     thd: float) -> None:  # fmt: skip
+                     thd: float, event: str = "liftoff") -> None:  # fmt: skip
         self._lo_state = (t, c, cv)
-        self._plan = self.planner.plan(MeasuredState("liftoff", t, self._above_ground(c), cv,
+        self._plan = self.planner.plan(MeasuredState(event, t, self._above_ground(c), cv,
                                                      th, thd))  # fmt: skip
         self._apex_pending = True
 
@@ -308,8 +310,11 @@ class SlipEmbeddingController:
         (``"stride"``: a :class:`~runlab.biped.planners.StrideLog` per apex,
         ``"foot_error"``: touchdown foot x minus its target [m],
         ``"touchdown_speed_error"``: the COM velocity's distance from the plan's at each
-        touchdown [m/s], ``"replan_trigger"``: ``(t, "ground" or "speed")`` of each stance
-        re-plan)."""
+        touchdown [m/s], ``"replan_trigger"``: ``(t, why)`` of each re-plan, ``why`` one
+        of ``"ground"`` and ``"speed"`` (at a touchdown), ``"flight"`` and ``"stance"``
+        (:meth:`decide`), ``"stride_replan"``: the :class:`~runlab.biped.planners.StrideLog`
+        of an apex decision taken again after a flight re-plan, which ``"stride"`` keeps
+        one per stride)."""
         self._record = record or _ignore
         self._last_off = 0.0
         self._start_flight(t, q, v, 1 - self.primary)
@@ -328,6 +333,8 @@ class SlipEmbeddingController:
             if leg != self.primary:
                 self.primary = leg  # the other foot landed first: it becomes the stance leg
             self._stance_foot = r.foot_position(q, leg)
+            self._stance_watch = (isinstance(self._plan, SlipStride)
+                                  and hasattr(self.planner, "resume"))  # fmt: skip
             ground, self._ground = self._ground, float(self._stance_foot[1])
             self._td_shift = self._touchdown_shift(t, float(r.com(q)[1]))
             # A push moves the touchdown off the plan at once; a model error, by the same
@@ -352,27 +359,18 @@ class SlipEmbeddingController:
             self.primary = 1 - leg
             self._start_flight(t, q, v, leg)
 
-    def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
-        """The planner's apex decision (foot placement, Sec. IV-B) and the re-aimed foot."""
+    def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray,
+                     kind: str = "stride") -> None:  # fmt: skip
+        """The planner's apex decision (foot placement, Sec. IV-B) and the re-aimed foot;
+        its log recorded as ``kind``."""
         self._apex_pending = False
-        if self.p.replan and self._stance_foot is None:
-            # A push since liftoff (the controller is not told of it) leaves the flight off
-            # the ballistic one planned at liftoff: plan the stride again from the measured
-            # state, as at a liftoff, before the apex decision.
-            r = self.robot
-            c_m, cv_m = r.com(q), r.com_velocity(q, v)
-            _, vb, _ = self._ballistic(t)
-            if float(np.hypot(cv_m[0] - vb[0], cv_m[1] - vb[1])) > self.p.replan_speed:
-                self._record("replan_trigger", (t, "flight"))
-                self._plan_stride(t, c_m, cv_m, float(q[TH]), float(v[TH]))
-                self._apex_pending = False
         dt = t - self._plan.t0
         th = q[TH] - v[TH] * dt  # back to the apex instant (at most one tick)
         _, c, cv = self._lo_state
         self._plan = self.planner.plan(MeasuredState("apex", t, self._above_ground(c), cv, th,
                                                      v[TH]))  # fmt: skip
         if self._plan.log is not None:
-            self._record("stride", self._plan.log)
+            self._record(kind, self._plan.log)
         if self._stance_foot is None or t < self._plan.t0 + self._plan.t_touchdown:
             # Re-aim the primary foot from its current desired state; a plan whose
             # touchdown time moved (TSLIP-VPPC re-plans the stride) re-times the foot too.
@@ -432,6 +430,13 @@ class SlipEmbeddingController:
         P[PROG.landing_margin] = p.landing_margin
         P[PROG.act : PROG.act + 4] = self._act
         P[PROG.land_speed] = p.land_speed
+        # One stance re-plan per stance (a re-plan that failed leaves the plan as it was).
+        if not p.replan:
+            P[PROG.watch] = 0.0
+        elif self._ref_kind == REF_FLIGHT:
+            P[PROG.watch] = p.replan_speed
+        else:
+            P[PROG.watch] = p.replan_stance_speed if self._stance_watch else 0.0
         return task_law.program(P, Qc, Qt, plan.dense())
 
     def current_program(self) -> Program:
@@ -458,11 +463,57 @@ class SlipEmbeddingController:
 
     def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> None:
         """The decision that a control call may have to make first: the apex update of the
-        plan (foot placement) at the first flight call after the planned apex."""
+        plan (foot placement) at the first flight call after the planned apex, and a flight
+        re-plan when the flight has left its ballistic plan
+        (:func:`~runlab.biped.task_law.replan_due`)."""
         if mode == FLIGHT and self._apex_pending and t >= self._plan.t0:
             self._stance_foot = None
             self._apex_update(t, q, v)
             self._program = None
+        if task_law.replan_due(self.current_program(), t, q, v, mode, self._tab):
+            if mode == FLIGHT:
+                self._flight_replan(t, q, v)
+            else:
+                self._stance_replan(t, q, v)
+            self._program = None
+
+    def _stance_replan(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
+        """Re-plan the rest of a SLIP stance from the measured state, after a push the
+        controller was not told of (issue 23): the template's stance resumed there over the
+        stance foot, its leg force continuous, the foot placement applied to its rest
+        (:meth:`~runlab.biped.planners.MomentumFootPlacement.resume`). Tracking the old
+        plan instead brakes (or drives) the COM against the push, with a force off the
+        leg's line that spins the trunk (4.4 rad/s after 40 N s mid-stance). At most once
+        a stance."""
+        self._stance_watch = False
+        plan, r = self._plan, self.robot
+        c, cv = r.com(q), r.com_velocity(q, v)
+        state = np.array([c[0], c[1] - self._ground, cv[0], cv[1]])
+        try:
+            self._plan = self.planner.resume(plan, t - plan.t0 - self._td_shift, state,
+                                             float(self._stance_foot[0]),
+                                             r.centroidal_angular_momentum(q, v))
+        except RunlabError:
+            return  # no template stance from here: keep the plan
+        self._record("replan_trigger", (t, "stance"))
+        self._install(t, q, v, REF_STANCE)
+
+    def _flight_replan(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
+        """Re-plan in flight from the measured state, after a push the controller was not
+        told of (issue 23): the stride from the measured ballistic flight, as at a liftoff
+        (the same stride of the schedule); past the apex, the apex decision again at the
+        new flight's (virtual) apex, with the trunk's state taken back to it; the primary
+        foot re-aimed at the new foothold from its path's current state."""
+        r = self.robot
+        decided = not self._apex_pending
+        self._record("replan_trigger", (t, "flight"))
+        self._stance_foot = None
+        p, vv, a = self._primary_foot(t)  # on the old flight: its path is relative to it
+        self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]),
+                          "replan")  # fmt: skip
+        if decided:
+            self._apex_update(t, q, v, "stride_replan")
+        self._fit_primary_foot(t, p, vv, a)
 
     def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
         """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick: the

@@ -87,7 +87,18 @@ class ControllerParams:
         touchdown grew by more than this since the last touchdown [m/s] (a push, which the
         controller is not told of, moved the robot off its plan; issue 23). A model error
         keeps the distance about the same at every stride (0.19 m/s at +-20%), and
-        re-planning on it felled the robot, so the trigger is the change.
+        re-planning on it felled the robot, so the trigger is the change. In flight the
+        trigger is the measured COM velocity's distance from the ballistic one planned
+        (a push; nothing else changes it in flight), which re-plans the flight there
+        (:func:`runlab.biped.task_law.replan_due`).
+    replan_stance_speed : float
+        The stance re-plan's trigger: after the touchdown's blend, the measured COM
+        velocity is further than this from its reference [m/s]; the rest of the stance is
+        then re-planned from the measured state, once a stance
+        (:meth:`runlab.biped.planners.MomentumFootPlacement.resume`). A 40 N s push moves
+        the COM 0.6 m/s; the task feedback keeps a +-20% model error's and 3x the sensor
+        model's noise's below 0.15 m/s there, but a start from a state off the gait's
+        (the robot put down near, not at, the gait's apex) passes 0.15 m/s, below 0.2.
     """
 
     kp: float = param(2500.0, unit="1/s^2", lo=0.0)
@@ -112,6 +123,7 @@ class ControllerParams:
     replan: bool = bool_param(True)
     replan_height: float = param(0.005, unit="m", lo=0.0, hi=1.0)
     replan_speed: float = param(0.15, unit="m/s", lo=0.0, hi=100.0)
+    replan_stance_speed: float = param(0.3, unit="m/s", lo=0.0, hi=100.0)
 
     def __post_init__(self) -> None:
         validate(self)

@@ -478,19 +478,24 @@ def run_gait(name: str, robot: BipedParams, speed: float, apex_height: float,
 
 def gait_controller(robot: PlanarBiped, targets: Sequence[ApexState], gait: Gait,
                     strategy: str = "momentum", params=None, dynamics: str = "compiled",
-                    vpp_above: bool = False, apex_replan: bool = True):  # fmt: skip
+                    vpp_above: bool = False, apex_replan: bool = True,
+                    actuators: ActuatorParams | None = None):  # fmt: skip
     """The controller of ``strategy`` (``"momentum"`` or ``"tslip-vppc"``) embedding ``gait``:
-    the paper's gait gives runlab's default templates, a designed one its ``k`` and ``l0``."""
+    the paper's gait gives runlab's default templates, a designed one its ``k`` and ``l0``
+    (``actuators``: the limits the controller solves within, :mod:`runlab.biped.priority`;
+    default none, the plant clips)."""
     from runlab.biped.run import default_controller
     from runlab.biped.tslip_vppc import biped_tslip_params, tslip_vppc_controller
 
     paper = gait.name == "paper"
     if strategy == "momentum":
         return default_controller(robot, targets, params, dynamics=dynamics,
-                                  slip=None if paper else gait.slip(robot))  # fmt: skip
+                                  slip=None if paper else gait.slip(robot),
+                                  actuators=actuators)  # fmt: skip
     tslip = None if paper else biped_tslip_params(robot, gait.stiffness, gait.rest_length)
     return tslip_vppc_controller(robot, targets, params, tslip=tslip, dynamics=dynamics,
-                                 vpp_above=vpp_above, apex_replan=apex_replan)  # fmt: skip
+                                 vpp_above=vpp_above, apex_replan=apex_replan,
+                                 actuators=actuators)  # fmt: skip
 
 
 #: A designed gait's run starts this far above its apex [m] (:func:`start_apex`).

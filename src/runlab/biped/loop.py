@@ -306,7 +306,7 @@ def drive(robot, controller, q: np.ndarray, v: np.ndarray, t_end: float, opt, pl
             break
         if code == RETURN.need_control:  # the controller decides in Python, the torque is compiled
             try:
-                controller.decide(t, *seen(), mode)
+                controller.decide(t, *plant.observe(*seen(), mode), mode)  # as the law sees it
             except StepFailure as err:
                 fail(err.reason, str(err), t)
                 break

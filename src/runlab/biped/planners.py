@@ -14,6 +14,7 @@ Another template (e.g. TSLIP-VPPC) plugs in as another planner.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -25,7 +26,7 @@ from runlab.errors import InvalidParameter
 from runlab.slip.deadbeat import DeadbeatCommand, deadbeat_step
 from runlab.slip.options import StanceOptions
 from runlab.slip.params import ApexState, SlipParams
-from runlab.slip.return_map import SlipStep, simulate_step
+from runlab.slip.return_map import SlipStep, resume_stance, simulate_step
 
 # The robot's measured apex speed can be a hair below zero when hopping in place.
 _PLAN_OPTIONS = StanceOptions(allow_reversal=True)
@@ -66,7 +67,9 @@ class MeasuredState:
     Attributes
     ----------
     event : str
-        ``"liftoff"`` (also used at the start, in flight) or ``"apex"``.
+        ``"liftoff"`` (also used at the start, in flight), ``"apex"``, or ``"replan"``:
+        a flight re-planned after a push, which plans as at a liftoff the stride already
+        under way (its schedule target; its apex decision again, when taken).
     t : float
         Time of the measurement [s].
     com, vcom : ndarray, shape (2,)
@@ -192,7 +195,8 @@ class SlipStridePlanner:
 
     def plan(self, m: MeasuredState, foot_offset: float = 0.0) -> SlipStride:
         """The stride from the apex that the flight measured at liftoff will reach."""
-        self.stride += 1
+        if m.event != "replan":
+            self.stride += 1
         g = self.slip.gravity
         t_ap = m.t + m.vcom[1] / g
         apex_c, _, _ = ballistic(m.t, m.com, m.vcom, g, t_ap)
@@ -236,14 +240,22 @@ class MomentumFootPlacement:
         self.enabled = enabled
         self.dx_u = 0.0
         self._current: SlipStride | None = None
+        # The stride's apex decision: the offset and the PID's integral before it, which a
+        # re-plan after it takes back (the decision is then taken again).
+        self._before: tuple[float, float] | None = None
 
     def plan(self, m: MeasuredState) -> SlipStride:
-        """The plan at a liftoff, or the foot-shifted plan at an apex."""
+        """The plan at a liftoff or a re-plan, or the foot-shifted plan at an apex."""
+        if m.event == "replan" and self._before is not None:
+            self.dx_u, self.pid.z = self._before
         if m.event != "apex" or self._current is None:
+            if m.event != "replan":
+                self._before = None
             self._current = self.slip_planner.plan(m, self.dx_u)
             return self._current
         cur = self._current
         th, thd = m.pitch, m.pitch_rate
+        self._before = (self.dx_u, self.pid.z)
         self.dx_u = self.pid.offset(cur.step, th, thd) if self.enabled else 0.0
         model = stride_model(cur.step, self.trunk_inertia)
         pred = model.A @ np.array([th, thd]) + model.B * self.dx_u
@@ -256,3 +268,37 @@ class MomentumFootPlacement:
         )  # fmt: skip
         self._current = SlipStride(cur.step, cur.t0, self.dx_u, cmd, cur.target, log)
         return self._current
+
+    def resume(self, plan: SlipStride, t: float, state: np.ndarray, foot_x: float,
+               momentum: float) -> SlipStride:  # fmt: skip
+        """The stride with its stance resumed at plan time ``t`` from the measured COM
+        ``state`` (``[x, y, vx, vy]``, above the believed ground), after a push
+        (:func:`~runlab.slip.return_map.resume_stance`), and the foot placement of Sec.
+        IV-B applied to the rest of the stance.
+
+        The push also turned the trunk (a push at the hip has a moment about the COM), and
+        the next apex decision comes too late for it (60 N s mid-stance: 1.7 rad/s, 42 deg
+        at the next touchdown). So the rest of the stance is resumed over a template
+        foothold moved until the stance foot ``foot_x`` [m] is ``dx`` from it, the offset
+        whose moment ``dx G_y`` (Eq. 19, integrated over the rest of the stance) brings the
+        measured angular momentum about the COM, ``momentum`` [kg m^2/s], to ``I_b`` times
+        the trunk rate this stride's decision predicted for the next apex (the Appendix's
+        ``l = I_b thdot + l_limbs``, the limbs' share left to the disturbance as there);
+        ``|dx| <= dx_limit``. The whole body's momentum, not the trunk's rate: in stance
+        the hip torques trade rate between the trunk and the legs, and only the ground
+        force's moment changes the sum. With the trunk control off, or before the stride's
+        decision, the foothold stays.
+        """
+        step = resume_stance(plan.step, t, state)
+        log = plan.log
+        if not self.enabled or log is None or log.predicted_next is None:
+            return dataclasses.replace(plan, step=step)
+        p = step.params
+        impulse = p.mass * (step.liftoff_state[3] - state[3]) + p.mass * p.gravity * (
+            step.t_liftoff - t)  # int G_y over the rest of the stance [N s]
+        if not impulse > 0.0:
+            return dataclasses.replace(plan, step=step)
+        dx = (self.trunk_inertia * log.predicted_next[1] - momentum) / impulse
+        dx = float(np.clip(dx, -self.pid.limit, self.pid.limit))
+        step = resume_stance(plan.step, t, state, foot_x - dx)
+        return dataclasses.replace(plan, step=step)

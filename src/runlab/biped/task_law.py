@@ -32,6 +32,7 @@ The law, in order:
 
 from __future__ import annotations
 
+import math
 import types
 
 import numpy as np
@@ -39,12 +40,12 @@ import numpy as np
 from runlab._jit import jit
 from runlab.biped.coordinates import NQ
 from runlab.biped.equations import FLIGHT
-from runlab.biped.kernel import all_terms
+from runlab.biped.kernel import all_terms, com_velocity
 from runlab.biped.landing import landing_guard
 from runlab.biped.osc import osc_affine
 from runlab.biped.planners import ballistic_xy
 from runlab.biped.priority import limited_solve
-from runlab.biped.program import PROG, REF_FLIGHT, SLOT, Program
+from runlab.biped.program import PROG, REF_FLIGHT, REF_STANCE, SLOT, Program
 from runlab.slip import _dense as slip_dense
 from runlab.tslip import _dense as tslip_dense
 
@@ -175,6 +176,33 @@ def reference(prog, t, mode):
 
 
 @jit
+def replan_due(prog, t, q, v, mode, tab):
+    """Whether the robot has left its plan: the measured COM velocity (of ``(q, v)`` on the
+    model ``tab``) is further than ``P[PROG.watch]`` [m/s] from the one planned, in flight
+    the ballistic velocity of the flight planned at its liftoff (or last re-plan), in a
+    SLIP plan's stance the COM reference's (the plan and its blend).
+
+    In flight nothing but an external force changes the COM velocity, and in stance the
+    COM task tracks its reference closely (``kp``, ``kd``), so this is the controller's
+    sign of a push it was not told of
+    (:meth:`~runlab.biped.controller.SlipEmbeddingController.decide` then re-plans).
+    """
+    P = prog.P
+    if P[PROG.watch] <= 0.0:
+        return False
+    cv = com_velocity(q, v, tab)
+    if mode == FLIGHT:
+        b = _ballistic(P, t)
+        return math.hypot(cv[0] - b[2], cv[1] - b[3]) > P[PROG.watch]
+    if prog.kind != 0 or P[PROG.kind] != REF_STANCE or t < prog.Qt[SLOT.blend, 1]:
+        return False
+    pvx, pvy = plan_com(prog, t)[2:4]
+    bvx = _q(prog.Qc, prog.Qt, SLOT.blend, 0, t)[1]
+    bvy = _q(prog.Qc, prog.Qt, SLOT.blend, 1, t)[1]
+    return math.hypot(cv[0] - pvx - bvx, cv[1] - pvy - bvy) > P[PROG.watch]
+
+
+@jit
 def torque(prog, t, q, v, mode, terms, tab):
     """The joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] at ``t`` in ``mode``,
     from the program ``prog`` (:class:`~runlab.biped.program.Program`), the measured state
@@ -246,7 +274,7 @@ def program(P: np.ndarray, Qc: np.ndarray, Qt: np.ndarray, dense: tuple) -> Prog
 
 
 _NAMES = ("_q", "_ballistic", "_swing_x", "primary_foot", "plan_com", "base_refs", "refs",
-          "reference", "torque", "control")  # fmt: skip
+          "reference", "replan_due", "torque", "control")  # fmt: skip
 
 
 def python_twins() -> types.SimpleNamespace:

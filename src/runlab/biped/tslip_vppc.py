@@ -154,7 +154,8 @@ class TslipVppcPlanner:
         """A provisional stride at liftoff; the stride from the measured apex at the apex."""
         g = self.tslip.gravity
         if m.event != "apex" or self._current is None:
-            self.stride += 1
+            if m.event != "replan":
+                self.stride += 1
             t_ap = m.t + m.vcom[1] / g
             c_ap, _, _ = ballistic(m.t, m.com, m.vcom, g, t_ap)
             th = m.pitch + m.pitch_rate * (t_ap - m.t)

@@ -125,15 +125,20 @@ def _dp_step(s, h, K, tmp, ynew, m, k, l0, g, d, rdot_td, rtol, atol):
 
 
 @jit
-def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
-    """Integrate one stance phase from touchdown to liftoff.
+def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record, rdot_td):
+    """Integrate one stance phase from touchdown (or a state within it) to liftoff.
 
     Parameters
     ----------
     s0 : ndarray, shape (4,)
-        Touchdown state ``[x, y, vx, vy]`` relative to the foot [m, m/s].
+        Touchdown state ``[x, y, vx, vy]`` relative to the foot [m, m/s], or a stance
+        state when ``rdot_td`` is given.
     m, k, l0, g, d : float
         Mass [kg], stiffness [N/m], rest length [m], gravity [m/s^2], damping [N s/m].
+    rdot_td : float
+        The damping's shift of Eq. (1) [m/s]: NaN at a touchdown, where it is the leg
+        length rate at ``s0``; else that of a stance resumed at ``s0``
+        (:func:`runlab.slip.return_map.resume_stance`), whose leg must be pushing.
     tmax : float
         Bound on the stance duration [s].
     rtol, atol : float
@@ -159,7 +164,10 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
         Number of accepted steps.
     """
     s = s0.copy()
-    r0, rdot_td = leg_kinematics(s[0], s[1], s[2], s[3])
+    resumed = not math.isnan(rdot_td)
+    r0, rdot_s0 = leg_kinematics(s[0], s[1], s[2], s[3])
+    if not resumed:
+        rdot_td = rdot_s0
     K = np.empty((7, 4))
     tmp = np.empty(4)
     ynew = np.empty(4)
@@ -171,12 +179,17 @@ def integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, record):
         buf[0, 0] = 0.0
         buf[0, 1:] = s
         n = 1
-    # A leg that touches down must start pushing: dF/dt > 0 at F = 0.
-    v2 = s[2] * s[2] + s[3] * s[3]
-    rddot0 = (v2 - rdot_td * rdot_td) / r0 - g * s[1] / r0
-    dF0 = -k * rdot_td - d * rddot0
-    if not (dF0 > 0.0):
-        return PULL, 0.0, s, n, nsteps
+    if resumed:
+        # A resumed stance's leg must be pushing.
+        if not (_force(s, k, l0, d, rdot_td) > 0.0):
+            return PULL, 0.0, s, n, nsteps
+    else:
+        # A leg that touches down must start pushing: dF/dt > 0 at F = 0.
+        v2 = s[2] * s[2] + s[3] * s[3]
+        rddot0 = (v2 - rdot_td * rdot_td) / r0 - g * s[1] / r0
+        dF0 = -k * rdot_td - d * rddot0
+        if not (dF0 > 0.0):
+            return PULL, 0.0, s, n, nsteps
     h = min(hmax, 1e-3 * math.sqrt(m / k))
     hmin = 1e-14 * math.sqrt(m / k)
     f_prev = 0.0
@@ -263,7 +276,8 @@ def apex_map(m, k, l0, g, y0, v0, d, a, tmax, rtol, atol, hmax):
     s0 = np.empty(4)
     s0[0], s0[1], s0[2], s0[3] = x_td, y_td, vx_td, vy_td
     buf = np.empty((1, 5))
-    status, t_st, s, _, _ = integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, False)
+    status, t_st, s, _, _ = integrate_stance(s0, m, k, l0, g, d, tmax, rtol, atol, hmax, buf, False,
+                                        math.nan)
     if status != OK:
         return status, math.nan, math.nan, t_td, t_st, math.nan
     if not (s[3] > 0.0):

@@ -7,6 +7,8 @@ returns to zero (Eq. 4), and rises ballistically to the next apex (``ydot = 0``)
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -275,7 +277,7 @@ def simulate_step(
         buf = np.empty((nbuf, 5))
         status, t_st, s_lo, n, _ = _stance.integrate_stance(
             s_td, p.mass, p.stiffness, p.rest_length, p.gravity, d,
-            tmax, options.rtol, options.atol, hmax, buf, True,
+            tmax, options.rtol, options.atol, hmax, buf, True, math.nan,
         )  # fmt: skip
         if status != _stance.BUFFER_FULL or nbuf >= 2_000_000:
             break
@@ -310,3 +312,85 @@ def simulate_step(
         stance_t=buf[:n, 0].copy(),
         stance_states=states,
     )
+
+
+def resume_stance(step: SlipStep, t: float, state: np.ndarray, foot_x: float | None = None,
+                  *, options: StanceOptions = DEFAULT_OPTIONS) -> SlipStep:  # fmt: skip
+    """The step with its stance resumed at step time ``t`` from ``state``.
+
+    A push in stance moves the COM off the planned stance. The resumed stance is the
+    template's own motion from the measured ``state`` (``[x, y, vx, vy]`` of the COM, world
+    frame, ground at 0) over the foothold ``foot_x`` (default: the step's), to its liftoff
+    and next apex. The leg force of Eq. (1) keeps its magnitude at ``t``: the rest length
+    moves by the measured leg length's difference from the plan's, and the damping's shift
+    by the leg length rate's, so the force at ``state`` is as large as the plan's at ``t``.
+
+    Parameters
+    ----------
+    step
+        The planned step.
+    t
+        Step time [s], within its stance.
+    state
+        The COM state there.
+    foot_x
+        The resumed stance's foothold [m]; a foothold moved from the step's turns the leg
+        force's line and so its moment about the COM (the foot placement of Sec. IV-B
+        within a stance).
+    options
+        Integrator tolerances and failure bounds.
+
+    Returns
+    -------
+    SlipStep
+        The same apex and touchdown; the stance nodes from ``t`` (its rows before
+        ``t`` are not kept: the step is not to be read before ``t``), the new liftoff and
+        next apex; ``params.rest_length`` and ``rdot_td`` the shifted ones.
+
+    Raises
+    ------
+    InvalidParameter
+        ``t`` outside the stance, or a non-finite ``state``.
+    StepFailure
+        The resumed stance fails (as :func:`simulate_step`'s), or its leg would pull at
+        ``t``.
+    """
+    t = real("t", t)
+    if not step.t_touchdown <= t < step.t_liftoff:
+        raise InvalidParameter("t", f"{t:.6g}", f"in the stance [{step.t_touchdown:.6g}, "
+                               f"{step.t_liftoff:.6g}) [s]")  # fmt: skip
+    s = np.asarray(state, dtype=float).reshape(-1)
+    if s.size != 4 or not np.all(np.isfinite(s)):
+        raise InvalidParameter("state", str(state), "4 finite numbers [x, y, vx, vy]")
+    p = step.params
+    foot = step.foot_x if foot_x is None else real("foot_x", foot_x)
+    pos, vel, _ = step.com_state_at(t)
+    s0 = np.array([s[0] - foot, s[1], s[2], s[3]])
+    r_p, rd_p = model.leg_kinematics(pos[0] - step.foot_x, pos[1], vel[0], vel[1])
+    r_m, rd_m = model.leg_kinematics(s0[0], s0[1], s0[2], s0[3])
+    l0 = p.rest_length + (r_m - r_p)
+    rdot_td = step.rdot_td + (rd_m - rd_p)
+    tmax, hmax = _integration_bounds(p, options)
+    buf = np.empty((int(min(2_000_000, 64 + 4 * tmax / hmax)), 5))
+    status, t_st, s_lo, n, _ = _stance.integrate_stance(
+        s0, p.mass, p.stiffness, l0, p.gravity, step.damping,
+        tmax, options.rtol, options.atol, hmax, buf, True, rdot_td,
+    )  # fmt: skip
+    if status != _stance.OK:
+        reason, msg = REASONS[status]
+        raise StepFailure(reason, msg, time=t + t_st, state=s_lo)
+    if not (s_lo[3] > 0.0):
+        reason, msg = REASONS[_stance.NO_APEX]
+        raise StepFailure(reason, msg, time=t + t_st, state=s_lo)
+    t_up, y1, v1 = liftoff_to_apex(s_lo[1], s_lo[2], s_lo[3], p.gravity)
+    shift = np.array([foot, 0.0, 0.0, 0.0])
+    t_lo = t + t_st
+    return SlipStep(
+        params=dataclasses.replace(p, rest_length=float(l0)), apex=step.apex,
+        damping=step.damping, touchdown_angle=step.touchdown_angle, x0=step.x0,
+        t_touchdown=step.t_touchdown, t_liftoff=t_lo, t_apex=t_lo + t_up,
+        foot_x=foot, touchdown_state=step.touchdown_state,
+        liftoff_state=s_lo + shift, next_apex=ApexState(height=y1, speed=v1),
+        rdot_td=float(rdot_td), stance_t=buf[:n, 0] + (t - step.t_touchdown),
+        stance_states=buf[:n, 1:] + shift,
+    )  # fmt: skip
