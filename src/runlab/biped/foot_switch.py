@@ -9,10 +9,12 @@ and a loaded one chatter for a tick; a robot's contact estimate calls neither a 
   one if both are); where that foot is then is its *anchor*;
 - **liftoff**, in stance: at a tick at which the stance foot is unloaded and either is
   ``liftoff_clearance`` above its anchor, or, once ``landing_window`` of stance has passed,
-  has been unloaded for ``liftoff_ticks`` ticks in a row.
+  has been unloaded for ``liftoff_ticks`` ticks in a row after carrying ``liftoff_load``
+  since that window (a hysteresis: a foot that landed and hovers while the leg loads has
+  not lifted off).
 
 The settings are :class:`~runlab.biped.mjcf.MujocoParams`' (by default 2 mm, 20 ms, 3
-ticks). :func:`~runlab.biped.mujoco_plant.simulate_mujoco` runs one; a loop of one's own
+ticks, 100 N). :func:`~runlab.biped.mujoco_plant.simulate_mujoco` runs one; a loop of one's own
 feeds it the same way (``examples/mujoco_user_loop.py``).
 """
 
@@ -50,7 +52,9 @@ class FootSwitch:
         self.landing_window = s.landing_window
         self.liftoff_ticks = s.liftoff_ticks
         self.liftoff_clearance = s.liftoff_clearance
+        self.liftoff_load = s.liftoff_load
         self.mode, self.anchor, self.t_landed, self.unloaded = FLIGHT, None, 0.0, 0
+        self.carried = 0.0  # the stance foot's largest load after the landing window [N]
 
     def update(self, t: float, load: np.ndarray, feet: np.ndarray) -> str | None:
         """Take one tick's reading; the event it makes, if any.
@@ -76,13 +80,17 @@ class FootSwitch:
                 return None
             self.mode = max(loaded, key=lambda k: load[k])
             self.anchor, self.t_landed, self.unloaded = feet[self.mode].copy(), t, 0
+            self.carried = 0.0
             return "touchdown"
         self.unloaded = 0 if load[self.mode] > 0.0 else self.unloaded + 1
+        settled = t >= self.t_landed + self.landing_window - 1e-12
+        if settled:
+            self.carried = max(self.carried, float(load[self.mode]))
         if not self.unloaded:
             return None
-        settled = t >= self.t_landed + self.landing_window - 1e-12
         lifted = feet[self.mode][1] > self.anchor[1] + self.liftoff_clearance
-        if lifted or (settled and self.unloaded >= self.liftoff_ticks):
+        loaded = self.carried >= self.liftoff_load
+        if lifted or (settled and loaded and self.unloaded >= self.liftoff_ticks):
             self.mode, self.anchor = FLIGHT, None
             return "liftoff"
         return None

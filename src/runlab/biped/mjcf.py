@@ -66,13 +66,17 @@ class MujocoParams:
     impratio : float
         MuJoCo's ratio of frictional to normal constraint impedance; above 1 the friction
         is harder than the normal contact, so a loaded foot creeps less [-].
-    landing_window, liftoff_ticks, liftoff_clearance : float, int, float
+    landing_window, liftoff_ticks, liftoff_clearance, liftoff_load : float, int, float, float
         The foot switch's debounce. A stance foot has lifted off when it carries no load
         and is ``liftoff_clearance`` [m] above where it landed, or, after the first
         ``landing_window`` [s] of stance, when it has carried no load for
-        ``liftoff_ticks`` ticks in a row. A soft contact lets a foot skip off the ground
-        for a few milliseconds while landing, and chatter for a tick under load; a
-        robot's contact estimate would not call either a liftoff.
+        ``liftoff_ticks`` ticks in a row, having carried ``liftoff_load`` [N] since that
+        window. A soft contact lets a foot skip off the ground for a few milliseconds
+        while landing, and chatter for a tick under load; and a SLIP stance starts at no
+        leg force, so a foot that has landed can hover a fraction of a millimetre above
+        the ground until the leg loads (the designed gaits' stances, 20 to 30 ms). A
+        robot's contact estimate (a leg spring's deflection, with hysteresis) would call
+        none of these a liftoff.
     noslip_iterations : int
         Iterations of MuJoCo's no-slip post-solver, which removes the creep of the soft
         friction constraint (0: off) [-].
@@ -97,6 +101,7 @@ class MujocoParams:
     landing_window: float = param(0.02, unit="s", lo=0.0, hi=0.2, source="design choice")
     liftoff_ticks: int = int_param(3, lo=1, hi=100)
     liftoff_clearance: float = param(0.002, unit="m", lo=0.0, hi=0.1, source="design choice")
+    liftoff_load: float = param(100.0, unit="N", lo=0.0, hi=1e5, source="design choice")
     noslip_iterations: int = int_param(10, lo=0, hi=1000)
     contact_aided: bool = bool_param(True)
     solver_iterations: int = int_param(100, lo=1, hi=10000)
