@@ -11,10 +11,8 @@ from runlab.reproduce import studies_hardware as sh
 
 #: Targets not met on main, with the last full run's figure (10 seeds).
 NOT_MET: dict[str, str] = {
-    "push-40": "7/10 (pitch_limit within a stride of the push)",
-    "push-60": "6/10 (pitch_limit)",
-    "hardware": "6/10 (leg_singular, no_apex, friction_exceeded)",
-    "hardware-mujoco": "0/10 (no_apex)",
+    "hardware": "5/10 (pitch_limit, no_apex, friction_exceeded)",
+    "hardware-mujoco": "0/10 (no_apex, mostly at the first unforeseen steps; pitch_limit)",
 }
 
 pytestmark = pytest.mark.slow

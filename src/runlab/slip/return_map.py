@@ -247,6 +247,32 @@ class SlipStep:
         }
 
 
+def _stance_to_apex(s0: np.ndarray, p: SlipParams, l0: float, d: float, rdot_td: float,
+                    options: StanceOptions, t0: float) -> tuple:  # fmt: skip
+    """The recorded stance from ``s0`` (foot-relative; ``rdot_td`` as
+    :func:`~runlab.slip._stance.integrate_stance` takes it) to a rising liftoff, and the
+    flight to the next apex: ``(buf, n, t_stance, liftoff_state, (t_up, y1, v1))``. Raises
+    :class:`StepFailure` (times from ``t0`` before ``s0``) if the stance fails."""
+    tmax, hmax = _integration_bounds(p, options)
+    nbuf = int(min(2_000_000, 64 + 4 * tmax / hmax))
+    while True:
+        buf = np.empty((nbuf, 5))
+        status, t_st, s_lo, n, _ = _stance.integrate_stance(
+            s0, p.mass, p.stiffness, l0, p.gravity, d,
+            tmax, options.rtol, options.atol, hmax, buf, True, rdot_td,
+        )  # fmt: skip
+        if status != _stance.BUFFER_FULL or nbuf >= 2_000_000:
+            break
+        nbuf *= 4
+    if status != _stance.OK:
+        reason, msg = REASONS[status]
+        raise StepFailure(reason, msg, time=t0 + t_st, state=s_lo)
+    if not (s_lo[3] > 0.0):
+        reason, msg = REASONS[_stance.NO_APEX]
+        raise StepFailure(reason, msg, time=t0 + t_st, state=s_lo)
+    return buf, n, t_st, s_lo, liftoff_to_apex(s_lo[1], s_lo[2], s_lo[3], p.gravity)
+
+
 def simulate_step(
     p: SlipParams,
     apex: ApexState,
@@ -270,25 +296,9 @@ def simulate_step(
     d = _check_damping(damping)
     a = check_touchdown_angle(p, apex, touchdown_angle)
     x0 = real("x0", x0)
-    tmax, hmax = _integration_bounds(p, options)
     t_td, s_td = fall_to_touchdown(p, apex, a)
-    nbuf = int(min(2_000_000, 64 + 4 * tmax / hmax))
-    while True:
-        buf = np.empty((nbuf, 5))
-        status, t_st, s_lo, n, _ = _stance.integrate_stance(
-            s_td, p.mass, p.stiffness, p.rest_length, p.gravity, d,
-            tmax, options.rtol, options.atol, hmax, buf, True, math.nan,
-        )  # fmt: skip
-        if status != _stance.BUFFER_FULL or nbuf >= 2_000_000:
-            break
-        nbuf *= 4
-    if status != _stance.OK:
-        reason, msg = REASONS[status]
-        raise StepFailure(reason, msg, time=t_td + t_st, state=s_lo)
-    if not (s_lo[3] > 0.0):
-        reason, msg = REASONS[_stance.NO_APEX]
-        raise StepFailure(reason, msg, time=t_td + t_st, state=s_lo)
-    t_up, y1, v1 = liftoff_to_apex(s_lo[1], s_lo[2], s_lo[3], p.gravity)
+    buf, n, t_st, s_lo, (t_up, y1, v1) = _stance_to_apex(s_td, p, p.rest_length, d, math.nan,
+                                                          options, t_td)  # fmt: skip
     next_apex = ApexState(height=y1, speed=v1)
     _check_reversal(apex, next_apex.speed, options, t_td + t_st + t_up)
 
@@ -370,19 +380,8 @@ def resume_stance(step: SlipStep, t: float, state: np.ndarray, foot_x: float | N
     r_m, rd_m = model.leg_kinematics(s0[0], s0[1], s0[2], s0[3])
     l0 = p.rest_length + (r_m - r_p)
     rdot_td = step.rdot_td + (rd_m - rd_p)
-    tmax, hmax = _integration_bounds(p, options)
-    buf = np.empty((int(min(2_000_000, 64 + 4 * tmax / hmax)), 5))
-    status, t_st, s_lo, n, _ = _stance.integrate_stance(
-        s0, p.mass, p.stiffness, l0, p.gravity, step.damping,
-        tmax, options.rtol, options.atol, hmax, buf, True, rdot_td,
-    )  # fmt: skip
-    if status != _stance.OK:
-        reason, msg = REASONS[status]
-        raise StepFailure(reason, msg, time=t + t_st, state=s_lo)
-    if not (s_lo[3] > 0.0):
-        reason, msg = REASONS[_stance.NO_APEX]
-        raise StepFailure(reason, msg, time=t + t_st, state=s_lo)
-    t_up, y1, v1 = liftoff_to_apex(s_lo[1], s_lo[2], s_lo[3], p.gravity)
+    buf, n, t_st, s_lo, (t_up, y1, v1) = _stance_to_apex(s0, p, l0, step.damping, rdot_td,
+                                                          options, t)  # fmt: skip
     shift = np.array([foot, 0.0, 0.0, 0.0])
     t_lo = t + t_st
     return SlipStep(
