@@ -128,10 +128,10 @@ def _control_point(which, prog, models, t, q, v, mode, terms, tau, ref, rec, S, 
             info[0], info[1] = RETURN.need_control, which  # the apex update is due
             return 1
         qs, vs = _controller_state(q, v, mode, cfg, sense, models.landing)
-        if task_law.replan_due(prog, t, qs, vs, mode, models.landing):
-            info[0], info[1] = RETURN.need_control, which  # a flight re-plan is due
-            return 1
         tc = terms if cfg[CFG.same_terms] != 0.0 else all_terms(qs, vs, models.control)
+        if task_law.replan_due(prog, t, vs, mode, tc[4]):
+            info[0], info[1] = RETURN.need_control, which  # a re-plan is due
+            return 1
         tq, base = task_law.torque(prog, t, qs, vs, mode, tc, models.landing)
         if not math.isfinite(tq[0] + tq[1] + tq[2] + tq[3]):
             info[0], info[1], info[2] = RETURN.failed, FAIL.torque, t

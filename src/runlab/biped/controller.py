@@ -461,16 +461,22 @@ class SlipEmbeddingController:
             return last[3]  # the control call's own (the same function at the same instant)
         return task_law.reference(prog, t, mode)
 
-    def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> None:
+    def decide(self, t: float, q: np.ndarray, v: np.ndarray, mode: int,
+               terms: tuple | None = None) -> None:  # fmt: skip
         """The decision that a control call may have to make first: the apex update of the
-        plan (foot placement) at the first flight call after the planned apex, and a flight
-        re-plan when the flight has left its ballistic plan
-        (:func:`~runlab.biped.task_law.replan_due`)."""
+        plan (foot placement) at the first flight call after the planned apex, and a
+        re-plan when the robot has left its plan (:func:`~runlab.biped.task_law.replan_due`,
+        on ``terms``, the controller model's at ``(q, v)``, computed if not given)."""
         if mode == FLIGHT and self._apex_pending and t >= self._plan.t0:
             self._stance_foot = None
             self._apex_update(t, q, v)
             self._program = None
-        if task_law.replan_due(self.current_program(), t, q, v, mode, self._tab):
+        prog = self.current_program()
+        if prog.P[PROG.watch] <= 0.0:
+            return
+        if terms is None:
+            terms = self._terms(q, v, self._model)
+        if task_law.replan_due(prog, t, v, mode, terms[4]):
             if mode == FLIGHT:
                 self._flight_replan(t, q, v)
             else:
@@ -519,14 +525,11 @@ class SlipEmbeddingController:
         """Joint torques ``[tau_a1, tau_b1, tau_a2, tau_b2]`` [N m] for the coming tick: the
         decision due first (:meth:`decide`), then the law
         (:func:`runlab.biped.task_law.torque`) on this controller's model terms."""
-        self.decide(t, q, v, mode)
+        terms = self._terms(q, v, self._model)  # the decision's and the law's
+        self.decide(t, q, v, mode, terms)
         prog = self.current_program()
         try:
-            if self.backend is Backend.COMPILED:  # one compiled call: terms and law
-                tau, base = task_law.control(prog, t, q, v, mode, self._tab)
-            else:
-                terms = self._terms(q, v, self._model)
-                tau, base = task_law.torque(prog, t, q, v, mode, terms, self._tab)
+            tau, base = task_law.torque(prog, t, q, v, mode, terms, self._tab)
         except np.linalg.LinAlgError:
             raise StepFailure("task_singular", "the task-space matrix E1 S^T is singular",
                               time=t) from None  # fmt: skip

@@ -40,7 +40,6 @@ import numpy as np
 from runlab._jit import jit
 from runlab.biped.coordinates import NQ
 from runlab.biped.equations import FLIGHT
-from runlab.biped.kernel import all_terms, com_velocity
 from runlab.biped.landing import landing_guard
 from runlab.biped.osc import osc_affine
 from runlab.biped.planners import ballistic_xy
@@ -176,11 +175,12 @@ def reference(prog, t, mode):
 
 
 @jit
-def replan_due(prog, t, q, v, mode, tab):
-    """Whether the robot has left its plan: the measured COM velocity (of ``(q, v)`` on the
-    model ``tab``) is further than ``P[PROG.watch]`` [m/s] from the one planned, in flight
-    the ballistic velocity of the flight planned at its liftoff (or last re-plan), in a
-    SLIP plan's stance the COM reference's (the plan and its blend).
+def replan_due(prog, t, v, mode, Jcom):
+    """Whether the robot has left its plan: the measured COM velocity (``Jcom @ v``, the
+    COM Jacobian of the controller model's terms at the measured state) is further than
+    ``P[PROG.watch]`` [m/s] from the one planned, in flight the ballistic velocity of the
+    flight planned at its liftoff (or last re-plan), in a SLIP plan's stance, once the
+    touchdown's blend is over, the COM reference's (the plan and its blend).
 
     In flight nothing but an external force changes the COM velocity, and in stance the
     COM task tracks its reference closely (``kp``, ``kd``), so this is the controller's
@@ -190,16 +190,20 @@ def replan_due(prog, t, q, v, mode, tab):
     P = prog.P
     if P[PROG.watch] <= 0.0:
         return False
-    cv = com_velocity(q, v, tab)
+    if mode != FLIGHT and (prog.kind != 0 or P[PROG.kind] != REF_STANCE
+                           or t < prog.Qt[SLOT.blend, 1]):  # fmt: skip
+        return False
+    cvx, cvy = 0.0, 0.0
+    for k in range(NQ):  # the same operations compiled and in the twin
+        cvx += Jcom[0, k] * v[k]
+        cvy += Jcom[1, k] * v[k]
     if mode == FLIGHT:
         b = _ballistic(P, t)
-        return math.hypot(cv[0] - b[2], cv[1] - b[3]) > P[PROG.watch]
-    if prog.kind != 0 or P[PROG.kind] != REF_STANCE or t < prog.Qt[SLOT.blend, 1]:
-        return False
+        return math.hypot(cvx - b[2], cvy - b[3]) > P[PROG.watch]
     pvx, pvy = plan_com(prog, t)[2:4]
     bvx = _q(prog.Qc, prog.Qt, SLOT.blend, 0, t)[1]
     bvy = _q(prog.Qc, prog.Qt, SLOT.blend, 1, t)[1]
-    return math.hypot(cv[0] - pvx - bvx, cv[1] - pvy - bvy) > P[PROG.watch]
+    return math.hypot(cvx - pvx - bvx, cvy - pvy - bvy) > P[PROG.watch]
 
 
 @jit
@@ -251,13 +255,6 @@ def torque(prog, t, q, v, mode, terms, tab):
     return tau, base
 
 
-@jit
-def control(prog, t, q, v, mode, tab):
-    """:func:`torque` on the compiled model (``tab``) at the measured state: the model terms
-    and the law in one compiled call, for a caller in Python (a user's loop, MuJoCo's)."""
-    return torque(prog, t, q, v, mode, all_terms(q, v, tab), tab)
-
-
 #: Stand-ins for the dense arrays of the plan kind not in use (numba types both arguments).
 NO_SLIP = (np.zeros(3), np.zeros(2), np.zeros(4), np.zeros(2), np.zeros((2, 4)),
            np.zeros((2, 2)), np.zeros(7))  # fmt: skip
@@ -274,7 +271,7 @@ def program(P: np.ndarray, Qc: np.ndarray, Qt: np.ndarray, dense: tuple) -> Prog
 
 
 _NAMES = ("_q", "_ballistic", "_swing_x", "primary_foot", "plan_com", "base_refs", "refs",
-          "reference", "replan_due", "torque", "control")  # fmt: skip
+          "reference", "replan_due", "torque")  # fmt: skip
 
 
 def python_twins() -> types.SimpleNamespace:
