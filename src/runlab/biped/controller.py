@@ -130,7 +130,9 @@ class SlipEmbeddingController:
         self._ground = 0.0
         # The last touchdown's COM velocity off its plan's [m/s] (the push re-plan's trigger).
         self._last_off = 0.0
-        # Whether this stance may still be re-planned on a push (task_law.replan_due).
+        # Whether this stance may still be re-planned on a push (task_law.replan_due): a
+        # planner that resumes its stances (the momentum controller's SLIP strides).
+        self._can_resume = hasattr(planner, "resume")
         self._stance_watch = False
 
     # ---------------------------------------------------------------- planning
@@ -333,8 +335,7 @@ class SlipEmbeddingController:
             if leg != self.primary:
                 self.primary = leg  # the other foot landed first: it becomes the stance leg
             self._stance_foot = r.foot_position(q, leg)
-            self._stance_watch = (isinstance(self._plan, SlipStride)
-                                  and hasattr(self.planner, "resume"))  # fmt: skip
+            self._stance_watch = self._can_resume
             ground, self._ground = self._ground, float(self._stance_foot[1])
             self._td_shift = self._touchdown_shift(t, float(r.com(q)[1]))
             # A push moves the touchdown off the plan at once; a model error, by the same
@@ -359,18 +360,23 @@ class SlipEmbeddingController:
             self.primary = 1 - leg
             self._start_flight(t, q, v, leg)
 
-    def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray,
-                     kind: str = "stride") -> None:  # fmt: skip
-        """The planner's apex decision (foot placement, Sec. IV-B) and the re-aimed foot;
-        its log recorded as ``kind``."""
+    def _apex_decision(self, t: float, q: np.ndarray, v: np.ndarray, kind: str) -> None:
+        """The planner's apex decision (foot placement, Sec. IV-B), its log recorded as
+        ``kind``."""
         self._apex_pending = False
         dt = t - self._plan.t0
-        th = q[TH] - v[TH] * dt  # back to the apex instant (at most one tick)
+        # Back to the apex instant: at most one tick, or, after a flight re-plan past the
+        # apex, to the new flight's virtual apex (the flight keeps the angular momentum).
+        th = q[TH] - v[TH] * dt
         _, c, cv = self._lo_state
         self._plan = self.planner.plan(MeasuredState("apex", t, self._above_ground(c), cv, th,
                                                      v[TH]))  # fmt: skip
         if self._plan.log is not None:
             self._record(kind, self._plan.log)
+
+    def _apex_update(self, t: float, q: np.ndarray, v: np.ndarray) -> None:
+        """The apex decision (:meth:`_apex_decision`) and the re-aimed foot."""
+        self._apex_decision(t, q, v, "stride")
         if self._stance_foot is None or t < self._plan.t0 + self._plan.t_touchdown:
             # Re-aim the primary foot from its current desired state; a plan whose
             # touchdown time moved (TSLIP-VPPC re-plans the stride) re-times the foot too.
@@ -518,7 +524,7 @@ class SlipEmbeddingController:
         self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]),
                           "replan")  # fmt: skip
         if decided:
-            self._apex_update(t, q, v, "stride_replan")
+            self._apex_decision(t, q, v, "stride_replan")
         self._fit_primary_foot(t, p, vv, a)
 
     def control(self, t: float, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:

@@ -45,7 +45,7 @@ PROG = layout(
     act=4,  # the controller's actuator model, ActuatorParams.as_array()
     land_speed=1,  # [m/s]
     ground=1,  # [m] the ground level the controller believes (plans are relative to it)
-    watch=1,  # [m/s] the flight re-plan's trigger (ControllerParams.replan_speed; 0: off)
+    watch=1,  # [m/s] the push re-plan's trigger in this phase (replan_due; 0: off)
 )
 
 #: The quintic slots of ``Qc`` / ``Qt``.
