@@ -112,6 +112,28 @@ def test_the_guard_acts_on_the_ground_the_controller_believes():
     assert not predicted_touchdown(feet, Jfeet, -v, leg, 1e-3, y + 0.05)  # rising: no
 
 
+def test_the_guard_stays_off_below_the_contact_it_could_have_missed():
+    """Below the believed level the guard acts only as far as the foot fell within its
+    ``depth`` plus ``lookback`` (a contact not yet seen); further down the ground is lower
+    than believed, and a guard there pushed the leg into the void (in MuJoCo, a step down:
+    the foot accelerated downward at 57 m/s^2 and landed at 2.5 m/s)."""
+    q, v, leg = _pre_touchdown_state()
+    T = kernel.all_terms(q, v, TAB)
+    feet, Jfeet = T[6], T[7]
+    y = feet[leg, 1]
+    vy = float(Jfeet[leg, 1] @ v)
+    assert vy < 0.0
+    band = 0.002 + 2e-3 * -vy  # depth 2 mm, lookback 2 ms at the foot's fall speed
+    for below, fires in ((0.5 * band, True), (0.99 * band, True), (1.01 * band, False),
+                         (0.05, False)):  # fmt: skip
+        level = y + below  # the foot is ``below`` under the believed level
+        assert predicted_touchdown(feet, Jfeet, v, leg, 1e-3, level, 0.002, 2e-3) == fires
+        assert predicted_touchdown(feet, Jfeet, v, leg, 1e-3, level)  # no band: it fires
+    tau = np.array([-4.0, -6.0, 7.0, 4.0])
+    assert not landing_guard(tau, q, v, leg, TAB, feet, Jfeet, 1e-3, 100.0, y + 0.05, 0.0,
+                             0.002, 2e-3)  # fmt: skip
+
+
 @pytest.mark.parametrize("speed", [4.0])
 def test_strict_hold_needs_the_guard(speed):
     targets = [ApexState(0.8, speed)] * 10

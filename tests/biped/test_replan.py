@@ -112,3 +112,35 @@ def test_the_push_watch_does_not_fire_on_other_disturbances(case):
     assert not r.fell
     whys = [w for _, w in r.sim.records["replan_trigger"]]
     assert "flight" not in whys and "stance" not in whys
+
+
+def test_a_touchdown_joins_the_plan_at_the_nearest_com_position():
+    """At a touchdown the stance joins the plan at the plan time (between the apex and
+    mid-stance) whose COM is nearest the measured one: on the path it finds the time the
+    point came from, off it the brute-force nearest, and a COM a millimetre above the apex
+    height but 5 cm ahead joins where x matches, not at the apex (the height alone, flat
+    near the apex, did: a 5 cm pull back)."""
+    from runlab.biped.run import default_controller
+
+    ctrl = default_controller(ROBOT, TARGETS[:3])
+    assert not biped.run(ROBOT, TARGETS[:3], controller=ctrl).fell
+    plan, ground, t = ctrl._plan, ctrl._ground, 7.0
+    end = ctrl._load_end()
+
+    def com(tau):
+        return plan.com_state_at(tau)[0] + np.array([0.0, ground])
+
+    for tau in (0.3 * end, 0.6 * end, 0.95 * end):
+        assert t - plan.t0 - ctrl._touchdown_shift(t, com(tau)) == pytest.approx(tau, abs=1e-6)
+    taus = np.linspace(0.0, end, 20001)
+    path = np.array([com(tau) for tau in taus])
+    for off in ([0.01, -0.005], [-0.02, 0.01]):
+        point = com(0.5 * end) + np.array(off)
+        best = taus[np.argmin(np.sum((path - point) ** 2, axis=1))]
+        got = t - plan.t0 - ctrl._touchdown_shift(t, point)
+        assert got == pytest.approx(best, abs=end / 2000)
+    apex = com(0.0)
+    ahead = apex + np.array([0.05, 0.001])
+    got = t - plan.t0 - ctrl._touchdown_shift(t, ahead)
+    x_match = taus[np.argmin(np.abs(path[:, 0] - ahead[0]))]
+    assert got > 0.01 and got == pytest.approx(x_match, abs=2e-3)

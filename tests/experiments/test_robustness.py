@@ -158,11 +158,13 @@ def test_the_sensors_disturbance_and_the_designed_gait():
 
 def test_a_higher_swing_clears_an_unseen_step_up():
     """A +10 cm step the controller is not told of: the default swing (8 cm of clearance)
-    drives the foot into the step's face; lifted to 20 cm it steps over and runs on."""
+    meets the step's face and the run falls at the step's stride; lifted to 20 cm it steps
+    over and runs on."""
     low = rb.RobustnessConfig(disturbance="ground-step", magnitude=0.1, seeds=1, steps=12)
     first = rb.run_one(low, 0)
     assert first["step_height_m"] == 0.1
-    assert first["fell"] and first["failure_reason"] == "foot_below_ground"
+    assert first["fell"] and first["steps_completed"] in (first["step_stride"] - 1,
+                                                          first["step_stride"])  # fmt: skip
     high = rb.run_one(rb.RobustnessConfig(disturbance="ground-step", magnitude=0.1, seeds=1,
                                           steps=12, clearance=0.2), 0)  # fmt: skip
     assert not high["fell"] and high["steps_completed"] == 12

@@ -20,7 +20,7 @@ Tasks (Eq. 14): ``w = [r_COM - r_f1; r_COM - r_f2]``, primary leg first.
   new reference, so commanded task states are continuous (the paper's unspecified "slight
   modification" of Eq. 14).
 - Contact is taken as it comes, on ground the controller is not told about. At a touchdown
-  the stance joins the plan at the plan time whose COM height is the measured one
+  the stance joins the plan at the plan time whose COM position is nearest the measured one
   (between the apex and mid-stance), not at the planned touchdown time, so an early or late
   touchdown starts the stance where the COM really is; the stance foot's height becomes the
   believed ground level, and the next strides are planned above it. When that level moved
@@ -185,27 +185,33 @@ class SlipEmbeddingController:
         """A COM position with its height above the believed ground."""
         return c - np.array([0.0, self._ground])
 
-    def _touchdown_shift(self, t: float, com_y: float) -> float:
-        """Time shift of the plan at a touchdown: the plan time whose COM height is the
-        measured one, between the starting apex and mid-stance (the plan's COM falls over
-        that span), so that an early or late touchdown (a ground step the controller was not
-        told of) joins the plan where the COM really is."""
-        plan = self._plan
+    def _touchdown_shift(self, t: float, com: np.ndarray) -> float:
+        """Time shift of the plan at a touchdown: the plan time, between the starting apex
+        and mid-stance, whose COM position is nearest the measured one ``com`` [m], so that
+        an early or late touchdown joins the plan where the COM really is.
 
-        def y(tau: float) -> float:
-            return float(plan.com_state_at(tau)[0][1]) + self._ground
+        The position, not the height alone: near the apex the height hardly changes while
+        the COM moves at the running speed, so a touchdown soon after a low apex, with the
+        estimate's COM a millimetre above the plan's apex, joined the plan at its apex, 5 cm
+        behind the COM; the blend's pull back braked with 1 kN and spun the trunk to 2.5
+        rad/s (the hardware scenario in MuJoCo, seed 3).
+        """
+        plan, ground = self._plan, self._ground
 
-        lo, hi = 0.0, self._load_end()
-        if com_y >= y(lo):
-            return t - plan.t0 - lo
-        if com_y <= y(hi):
-            return t - plan.t0 - hi
-        for _ in range(60):
-            mid = 0.5 * (lo + hi)
-            if y(mid) > com_y:
-                lo = mid
+        def d2(tau: float) -> float:
+            p = plan.com_state_at(tau)[0]
+            return float((p[0] - com[0]) ** 2 + (p[1] + ground - com[1]) ** 2)
+
+        hi = self._load_end()
+        taus = np.linspace(0.0, hi, 65)
+        k = int(np.argmin([d2(tau) for tau in taus]))
+        lo, hi = taus[max(k - 1, 0)], taus[min(k + 1, len(taus) - 1)]
+        for _ in range(40):  # golden section on the bracket around the nearest sample
+            a, b = hi - 0.618034 * (hi - lo), lo + 0.618034 * (hi - lo)
+            if d2(a) <= d2(b):
+                hi = b
             else:
-                hi = mid
+                lo = a
         return t - plan.t0 - 0.5 * (lo + hi)
 
     def _touchdown_speed_error(self, cv: np.ndarray) -> float:
@@ -337,7 +343,7 @@ class SlipEmbeddingController:
             self._stance_foot = r.foot_position(q, leg)
             self._stance_watch = self._can_resume
             ground, self._ground = self._ground, float(self._stance_foot[1])
-            self._td_shift = self._touchdown_shift(t, float(r.com(q)[1]))
+            self._td_shift = self._touchdown_shift(t, r.com(q))
             # A push moves the touchdown off the plan at once; a model error, by the same
             # amount at every stride: the trigger is the change from the last touchdown's.
             off = self._touchdown_speed_error(r.com_velocity(q, v))
@@ -434,6 +440,7 @@ class SlipEmbeddingController:
         P[PROG.landing_window] = p.landing_window
         P[PROG.landing_force] = self._landing_force
         P[PROG.landing_margin] = p.landing_margin
+        P[PROG.landing_lookback] = p.landing_lookback
         P[PROG.act : PROG.act + 4] = self._act
         P[PROG.land_speed] = p.land_speed
         # One stance re-plan per stance (a re-plan that failed leaves the plan as it was).

@@ -33,7 +33,10 @@ class ControllerParams:
         would command a zero normal force there and the unilateral contact could open on
         any tracking error; the bound on the commanded COM acceleration,
         ``ydd >= -g (1 - min_load)``, keeps the foot loaded. It is released at
-        mid-stance, so the robot lifts off with the SLIP.
+        mid-stance, so the robot lifts off with the SLIP. 0.2: on ground higher than
+        believed a foot lands before the plan, with the template's force still near zero,
+        and at 2% it rebounded off MuJoCo's soft contact (the hardware scenario, 10 seeds:
+        8/10 in MuJoCo at 0.2, 0/10 at 0.02).
     command_friction : float
         The stance COM acceleration command is clipped so that the ground force it implies,
         ``lambda = m (r_COM'' + g)`` with the stance foot fixed, stays inside a friction cone
@@ -65,6 +68,13 @@ class ControllerParams:
     landing_load : float
         Ground force the held torque must give right after the impact, as a fraction of
         the body weight [-].
+    landing_lookback : float
+        Below the believed ground the guard acts only on a foot that passed it at most
+        ``landing_lookback`` [s] of its fall ago (plus twice ``landing_margin``): a contact
+        inside the last tick, or one a tick of delay hides. A foot further down has found
+        lower ground, and loading it there pushed the leg into the void (a step down in
+        MuJoCo: the foot accelerated downward at 57 m/s^2 and landed at 2.5 m/s). Default
+        two control periods.
     landing_margin : float
         The landing guard's look-ahead also covers a foot this high above the ground the
         controller believes [m]: the uncertainty of an estimated foot height (a controller
@@ -75,7 +85,7 @@ class ControllerParams:
         not told of): a SLIP stance from the measured touchdown state, with the leg's
         length then as its rest length and the stride's damping
         (:meth:`SlipEmbeddingController.notify`). Off: the stance joins the old plan at
-        the measured COM height. Measured (2 m/s, 10 seeds): it takes the momentum
+        the plan time of the nearest COM position. Measured (2 m/s, 10 seeds): it takes the momentum
         controller from 0/10 to 10/10 over +-5 cm steps.
     replan_height : float
         The re-plan's trigger: the landing foot's height differs from the ground the
@@ -107,7 +117,7 @@ class ControllerParams:
     lift_time: float = param(0.06, unit="s", lo=0.0, hi=1.0, lo_open=True)
     blend_time: float = param(0.04, unit="s", lo=0.0, hi=1.0, lo_open=True)
     land_speed: float = param(0.3, unit="m/s", lo=0.0, hi=5.0)
-    min_load: float = param(0.02, unit="-", lo=0.0, hi=0.5)
+    min_load: float = param(0.2, unit="-", lo=0.0, hi=0.5)
     command_friction: float = param(0.8, unit="-", lo=0.0, lo_open=True)
     swing_reach: float = param(0.45, unit="m", lo=0.0, hi=2.0, lo_open=True)
     lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)
@@ -120,6 +130,7 @@ class ControllerParams:
     landing_window: float = param(1e-3, unit="s", lo=0.0, hi=0.05)
     landing_load: float = param(0.1, unit="-", lo=0.0, hi=2.0)
     landing_margin: float = param(0.0, unit="m", lo=0.0, hi=0.05)
+    landing_lookback: float = param(2e-3, unit="s", lo=0.0, hi=1.0)
     replan: bool = bool_param(True)
     replan_height: float = param(0.005, unit="m", lo=0.0, hi=1.0)
     replan_speed: float = param(0.15, unit="m/s", lo=0.0, hi=100.0)

@@ -13,8 +13,11 @@ leg's two torques that brings it to ``f_min``. The force is affine in the torque
 change is exact for that state: ``dtau = (f_min - lambda_y) g / |g|^2`` with
 ``g = d lambda_y / d tau`` over the leg's joints.
 
-The same look-ahead holds at or below the believed level while the foot falls: ground
-lower than believed, or a foot the estimate puts at or under the level. With a friction
+The same look-ahead holds just below the believed level while the foot falls: a contact
+inside the last tick or hidden by a tick of delay, or a foot the estimate puts under the
+level. Only just: within ``lookback`` of the foot's fall plus ``depth`` (twice the
+estimate's margin). Further down the ground is lower than believed, and a guard that
+loaded a foot there extended the leg into the void. With a friction
 coefficient ``mu`` (the controller's ``command_friction``) the guard also keeps the landing
 force inside ``|lambda_x| <= mu lambda_y``: where the loaded force is outside, the leg's two
 torques, which set both of its components, move it to the cone's edge (a 2x2 solve of the
@@ -35,15 +38,20 @@ from runlab.biped.kernel import all_terms
 
 
 @jit
-def predicted_touchdown(feet, Jfeet, v, leg, window, ground=0.0):
-    """Whether foot ``leg``, above the ground (at height ``ground`` [m], the level the
-    controller believes) and falling, reaches it within ``window`` [s] at its current
-    vertical speed."""
+def predicted_touchdown(feet, Jfeet, v, leg, window, ground=0.0, depth=np.inf,
+                        lookback=np.inf):  # fmt: skip
+    """Whether foot ``leg``, falling, reaches the ground (at height ``ground`` [m], the
+    level the controller believes) within ``window`` [s] at its current vertical speed, or
+    passed it no more than ``depth`` [m] plus ``lookback`` [s] of its fall ago (a contact
+    the controller has not seen yet). A foot further below has found no ground where it
+    was believed: the ground is lower, and the guard stays off."""
     y = feet[leg, 1] - ground
     vy = 0.0
     for k in range(v.shape[0]):
         vy += Jfeet[leg, 1, k] * v[k]
-    return window > 0.0 and vy < 0.0 and y + vy * window <= 0.0
+    if not (window > 0.0 and vy < 0.0 and y + vy * window <= 0.0):
+        return False
+    return y >= -(depth + lookback * -vy)
 
 
 @jit
@@ -61,12 +69,13 @@ def landing_forces(tau, q, v, leg, tab):
 
 
 @jit
-def landing_guard(tau, q, v, leg, tab, feet, Jfeet, window, f_min, ground=0.0, mu=0.0):
+def landing_guard(tau, q, v, leg, tab, feet, Jfeet, window, f_min, ground=0.0, mu=0.0,
+                  depth=np.inf, lookback=np.inf):  # fmt: skip
     """Shape the landing leg's torques in place so that the foot lands loaded with at least
     ``f_min`` [N] and, with ``mu > 0``, inside the friction cone ``|lambda_x| <= mu
     lambda_y`` (see the module), on the ground the controller believes at ``ground`` [m];
     returns whether ``tau`` changed."""
-    if not predicted_touchdown(feet, Jfeet, v, leg, window, ground):
+    if not predicted_touchdown(feet, Jfeet, v, leg, window, ground, depth, lookback):
         return False
     changed = False
     L = landing_forces(tau, q, v, leg, tab)

@@ -42,6 +42,7 @@ PROG = layout(
     landing_window=1,  # [s]
     landing_force=1,  # [N]
     landing_margin=1,  # [m]
+    landing_lookback=1,  # [s]
     act=4,  # the controller's actuator model, ActuatorParams.as_array()
     land_speed=1,  # [m/s]
     ground=1,  # [m] the ground level the controller believes (plans are relative to it)

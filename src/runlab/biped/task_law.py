@@ -251,7 +251,8 @@ def torque(prog, t, q, v, mode, terms, tab):
     if mode == FLIGHT and P[PROG.landing_window] > 0.0:
         landing_guard(tau, q, v, prim, tab, feet, Jfeet, P[PROG.landing_window],
                       P[PROG.landing_force], P[PROG.ground] + P[PROG.landing_margin],
-                      P[PROG.friction])  # fmt: skip
+                      P[PROG.friction], 2.0 * P[PROG.landing_margin],
+                      P[PROG.landing_lookback])  # fmt: skip
     return tau, base
 
 
