@@ -202,16 +202,22 @@ class SlipEmbeddingController:
             p = plan.com_state_at(tau)[0]
             return float((p[0] - com[0]) ** 2 + (p[1] + ground - com[1]) ** 2)
 
-        hi = self._load_end()
-        taus = np.linspace(0.0, hi, 65)
+        taus = np.linspace(0.0, self._load_end(), 33)
         k = int(np.argmin([d2(tau) for tau in taus]))
         lo, hi = taus[max(k - 1, 0)], taus[min(k + 1, len(taus) - 1)]
-        for _ in range(40):  # golden section on the bracket around the nearest sample
-            a, b = hi - 0.618034 * (hi - lo), lo + 0.618034 * (hi - lo)
-            if d2(a) <= d2(b):
-                hi = b
+        # Golden section on the bracket around the nearest sample, one new point a step.
+        r = 0.5 * (np.sqrt(5.0) - 1.0)
+        a, b = hi - r * (hi - lo), lo + r * (hi - lo)
+        fa, fb = d2(a), d2(b)
+        for _ in range(30):
+            if fa <= fb:
+                hi, b, fb = b, a, fa
+                a = hi - r * (hi - lo)
+                fa = d2(a)
             else:
-                lo = a
+                lo, a, fa = a, b, fb
+                b = lo + r * (hi - lo)
+                fb = d2(b)
         return t - plan.t0 - 0.5 * (lo + hi)
 
     def _touchdown_speed_error(self, cv: np.ndarray) -> float:
