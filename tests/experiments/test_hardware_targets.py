@@ -11,8 +11,10 @@ from runlab.reproduce import studies_hardware as sh
 
 #: Targets not met on main, with the last full run's figure (10 seeds).
 NOT_MET: dict[str, str] = {
-    "hardware": "5/10 (pitch_limit, no_apex, friction_exceeded)",
-    "hardware-mujoco": "0/10 (no_apex, mostly at the first unforeseen steps; pitch_limit)",
+    "model-20": "7/10 (one sign pattern, seeds 0, 4 and 7: friction_exceeded, the "
+                "unloading foot at liftoff at stride 24, ratio 1.02 at about 7 N)",
+    "hardware": "6/10 (pitch_limit, friction_exceeded)",
+    "hardware-mujoco": "5/10 (no_apex 4, leg_singular 1)",
 }
 
 pytestmark = pytest.mark.slow

@@ -35,8 +35,9 @@ class ControllerParams:
         ``ydd >= -g (1 - min_load)``, keeps the foot loaded. It is released at
         mid-stance, so the robot lifts off with the SLIP. 0.2: on ground higher than
         believed a foot lands before the plan, with the template's force still near zero,
-        and at 2% it rebounded off MuJoCo's soft contact (the hardware scenario, 10 seeds:
-        8/10 in MuJoCo at 0.2, 0/10 at 0.02).
+        and at 2% it rebounded off MuJoCo's soft contact (the hardware scenario in MuJoCo,
+        10 seeds: 0/10 at 0.02, every run ending in ``no_apex`` within 31 strides; 5/10 at
+        0.2).
     command_friction : float
         The stance COM acceleration command is clipped so that the ground force it implies,
         ``lambda = m (r_COM'' + g)`` with the stance foot fixed, stays inside a friction cone
