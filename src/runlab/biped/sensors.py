@@ -85,7 +85,7 @@ class SensorModel:
         height at the last touchdown, so the estimated foot's height above it carries the
         estimate's errors of two stances; the swing foot lands at about 0.3 m/s, which a
         1 ms look-ahead sees only 0.3 mm ahead. Measured at 2 m/s, 10 seeds x 50 strides,
-        momentum: 0 m (the exact-state guard) 9/10 at the data sheet, 3 mm 10/10.
+        momentum: 0 m (the exact-state guard) 8/10 at the data sheet, 3 mm 10/10.
     """
 
     enabled: bool = bool_param(False)
