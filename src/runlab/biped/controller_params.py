@@ -86,8 +86,8 @@ class ControllerParams:
         not told of): a SLIP stance from the measured touchdown state, with the leg's
         length then as its rest length and the stride's damping
         (:meth:`SlipEmbeddingController.notify`). Off: the stance joins the old plan at
-        the plan time of the nearest COM position. Measured (2 m/s, 10 seeds): it takes the momentum
-        controller from 0/10 to 10/10 over +-5 cm steps.
+        the plan time of the nearest COM position. Measured (2 m/s, 10 seeds): it takes
+        the momentum controller from 0/10 to 10/10 over +-5 cm steps.
     replan_height : float
         The re-plan's trigger: the landing foot's height differs from the ground the
         controller believed by more than this [m]. Model errors do not move the ground, and
