@@ -136,8 +136,10 @@ def test_the_guard_stays_off_below_the_contact_it_could_have_missed():
 
 @pytest.mark.parametrize("speed", [4.0])
 def test_strict_hold_needs_the_guard(speed):
+    """Without the guard a strict hold bounces off the ground (``no_apex``): measured at 4
+    m/s, after 6 strides with ``release_load`` 0 and after 18 with 0.05."""
     targets = [ApexState(0.8, speed)] * 10
-    bare = biped.run(ROBOT, targets, controller=ControllerParams(landing_window=0.0),
+    bare = biped.run(ROBOT, [targets[0]] * 30, controller=ControllerParams(landing_window=0.0),
                      options=STRICT)  # fmt: skip
     assert bare.fell and bare.failure.reason == "no_apex"  # a bounce right after touchdown
     runs = [biped.run(ROBOT, targets, controller=GUARD,

@@ -144,3 +144,33 @@ def test_a_touchdown_joins_the_plan_at_the_nearest_com_position():
     got = t - plan.t0 - ctrl._touchdown_shift(t, ahead)
     x_match = taus[np.argmin(np.abs(path[:, 0] - ahead[0]))]
     assert got > 0.01 and got == pytest.approx(x_match, abs=2e-3)
+
+
+def test_a_ground_replan_keeps_the_strides_foot_placement():
+    """A stance re-planned at a touchdown on unforeseen ground (a 5 cm step up) keeps the
+    stride's momentum-based foot placement: the SLIP's foothold stays ``dx_u`` behind the
+    real foot (Sec. IV-B: the foot lands ``dx_u`` from where the SLIP would put it, which
+    makes the moment ``dl/dt = dx_u R_y``), so the stance's trunk action is the one the apex
+    decision chose. A re-plan with the SLIP's foot at the real one drops it (``dx_u`` = 0)."""
+    from runlab.biped.controller import SlipEmbeddingController
+    from runlab.biped.run import default_controller
+
+    seen = []
+    ctrl = default_controller(ROBOT, TARGETS)
+    replan = ctrl._replan_stance
+
+    def spy(t, q, v):
+        before = ctrl._plan.foot_offset
+        replan(t, q, v)
+        seen.append((before, ctrl._plan.foot_offset, ctrl._plan.step.foot_x,
+                     float(ctrl._stance_foot[0])))  # fmt: skip
+
+    ctrl._replan_stance = spy
+    assert isinstance(ctrl, SlipEmbeddingController)
+    r = biped.run(ROBOT, TARGETS, controller=ctrl,
+                  options=SimOptions(ground_step_x=1.2, ground_step_height=0.05))
+    assert not r.fell and [why for _, why in r.sim.records["replan_trigger"]] == ["ground"]
+    (before, after, slip_foot, foot), = seen
+    assert abs(before) > 1e-4  # the stride's dx_u is not zero
+    assert after == pytest.approx(before, abs=1e-6)
+    assert foot - slip_foot == pytest.approx(before, abs=1e-6)

@@ -115,3 +115,22 @@ def test_swing_foot_stays_within_reach_at_4_m_s():
     off = [abs(robot.com(q)[0] - robot.foot_position(q, leg)[0]) for q in res.q[flight][::3]
            for leg in (0, 1)]  # fmt: skip
     assert max(off) < reach + 0.05  # the tracking error on top of the path is small
+
+
+@pytest.mark.parametrize("release", [0.0, 0.05])
+def test_the_unloading_ends_with_a_pull_below_release_load(release):
+    """``release_load``: past mid-stance a commanded normal force below ``release_load``
+    weights is replaced by a pull, so the foot unloads at once. On the exact model the
+    ground force is ``m (c'' + g)`` of the commanded COM acceleration, so no stance tick
+    carries less (release 0: the last ticks of a stance follow the template's force to
+    nearly zero)."""
+    r = run(BipedRunConfig(speed=3.0, apex_height=0.8, steps=6,
+                           controller=ControllerParams(release_load=release)))
+    res = r.sim
+    weight = r.robot.total_mass * r.robot.params.gravity
+    stance = res.mode >= 0
+    smallest = np.min(res.force[stance, 1]) / weight
+    if release > 0:
+        assert smallest >= release * (1 - 1e-6)
+    else:
+        assert smallest < 0.05

@@ -124,7 +124,7 @@ def test_the_hardware_cli_takes_the_scenarios_defaults(tmp_path, capsys):
 
 def test_a_controller_on_the_estimate_lands_within_its_margin():
     """The estimated foot's height above the believed ground carries the estimate's errors:
-    with the exact-state guard (no margin) seed 0 at the data sheet bounces off at a
+    with the exact-state guard (no margin) seed 2 at the data sheet bounces off at a
     touchdown (``no_apex``); with the sensor model's 3 mm margin it runs on."""
     from runlab.biped.sensors import MTI1, SensorModel, controller_params
 
@@ -133,7 +133,7 @@ def test_a_controller_on_the_estimate_lands_within_its_margin():
     assert controller_params(params, MTI1).landing_margin == MTI1.landing_margin == 0.003
     assert controller_params(params, MTI1).clearance == 0.1
     cfg = rb.RobustnessConfig(disturbance="sensors", magnitude=1.0, steps=50)
-    assert not rb.run_one(cfg, 0)["fell"]
+    assert not rb.run_one(cfg, 2)["fell"]
     none = dataclasses.replace(MTI1, landing_margin=0.0)
-    r = rb._run(cfg, cfg.robot, SimOptions(sensors=none, sensor_seed=0), 0)
+    r = rb._run(cfg, cfg.robot, SimOptions(sensors=none, sensor_seed=2), 2)
     assert r.fell and r.failure.reason == "no_apex"

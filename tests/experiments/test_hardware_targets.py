@@ -11,10 +11,8 @@ from runlab.reproduce import studies_hardware as sh
 
 #: Targets not met on main, with the last full run's figure (10 seeds).
 NOT_MET: dict[str, str] = {
-    "model-20": "7/10 (one sign pattern, seeds 0, 4 and 7: friction_exceeded, the "
-                "unloading foot at liftoff at stride 24, ratio 1.02 at about 7 N)",
-    "hardware": "6/10 (pitch_limit, friction_exceeded)",
-    "hardware-mujoco": "5/10 (no_apex 4, leg_singular 1)",
+    "hardware": "6/10 (pitch_limit 2, friction_exceeded 2)",
+    "hardware-mujoco": "6/10 (no_apex 3, pitch_limit 1)",
 }
 
 pytestmark = pytest.mark.slow

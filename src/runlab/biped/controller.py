@@ -11,7 +11,8 @@ Tasks (Eq. 14): ``w = [r_COM - r_f1; r_COM - r_f2]``, primary leg first.
   relative to the ballistic COM (``SwingPath``). The secondary (just lifted) leg mirrors it
   horizontally and lifts its foot to ``clearance``.
 - In stance the commanded COM acceleration keeps the implied ground force loaded while the
-  template force builds up (``min_load``) and inside a friction cone (``command_friction``).
+  template force builds up (``min_load``) and inside a friction cone (``command_friction``);
+  once the unloading template force falls below ``release_load`` the leg pulls its foot off.
 - Plans come from a step planner (:mod:`runlab.biped.planners`): at liftoff the next
   stride, from the measured (ballistic) state; at the apex the foot target of the
   momentum-based foot placement (Sec. IV-B). The controller only follows a
@@ -235,7 +236,9 @@ class SlipEmbeddingController:
         stance from the virtual apex whose ballistic fall meets the measured COM position and
         velocity (and, for TSLIP-VPPC, the trunk's pitch and rate), with the leg's touchdown
         length as the rest length (COM to foot for the SLIP, the template's hip to foot for
-        the TSLIP), the measured leg angle and the stride's damping (and VPP).
+        the TSLIP), the measured leg angle and the stride's damping (and VPP). The SLIP's foot
+        stays the stride's ``dx_u`` behind the real one, so the stance keeps the apex
+        decision's trunk action (Sec. IV-B).
 
         A stance that joined the old plan at the measured height would start from a COM
         ahead of or behind the plan's and with another velocity, which the task feedback
@@ -255,7 +258,8 @@ class SlipEmbeddingController:
         height = float(c[1] - self._ground) + 0.5 * cv[1] ** 2 / g
         try:
             if isinstance(plan, SlipStride):
-                rel = c - foot
+                # The SLIP's foot stays dx_u behind the real one (the stride's trunk action)
+                rel = c - foot + np.array([plan.foot_offset, 0.0])
                 length, angle = float(np.hypot(*rel)), float(np.arctan2(rel[1], -rel[0]))
                 slip = dataclasses.replace(plan.step.params, rest_length=length)
                 step = simulate_step(slip, ApexState(height, float(cv[0])),
@@ -416,6 +420,7 @@ class SlipEmbeddingController:
         P[PROG.primary] = self.primary
         P[PROG.g], P[PROG.kp], P[PROG.kd] = self.g, p.kp, p.kd
         P[PROG.min_load] = p.min_load
+        P[PROG.release] = p.release_load
         P[PROG.friction] = p.command_friction
         P[PROG.clear] = self._ground + p.clearance
         P[PROG.ground] = self._ground

@@ -38,6 +38,13 @@ class ControllerParams:
         and at 2% it rebounded off MuJoCo's soft contact (the hardware scenario in MuJoCo,
         10 seeds: 0/10 at 0.02, every run ending in ``no_apex`` within 31 strides; 5/10 at
         0.2).
+    release_load : float
+        End of the unloading, as a fraction of the body weight [-]. Past mid-stance, once the
+        commanded normal force ``m (y'' + g)`` falls below ``release_load m g``, the stance
+        leg pulls its foot off (``y'' = -g (1 + release_load)``) instead of tracking a force
+        smaller than the model's error. With a +-20% error in the masses, a foot tracking the
+        template's last few newtons pushed sideways as hard as down (friction ratio 1.02 at
+        7 N, 0.2 m clearance, 10 seeds x 50 strides: 7/10 at 0, 10/10 at 0.05). 0: off.
     command_friction : float
         The stance COM acceleration command is clipped so that the ground force it implies,
         ``lambda = m (r_COM'' + g)`` with the stance foot fixed, stays inside a friction cone
@@ -119,6 +126,7 @@ class ControllerParams:
     blend_time: float = param(0.04, unit="s", lo=0.0, hi=1.0, lo_open=True)
     land_speed: float = param(0.3, unit="m/s", lo=0.0, hi=5.0)
     min_load: float = param(0.2, unit="-", lo=0.0, hi=0.5)
+    release_load: float = param(0.05, unit="-", lo=0.0, hi=0.5)
     command_friction: float = param(0.8, unit="-", lo=0.0, lo_open=True)
     swing_reach: float = param(0.45, unit="m", lo=0.0, hi=2.0, lo_open=True)
     lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)

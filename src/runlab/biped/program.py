@@ -27,6 +27,7 @@ PROG = layout(
     kd=1,  # the task gains
     min_load=1,
     friction=1,  # the stance shaping (ControllerParams.min_load, command_friction)
+    release=1,  # the unloading's end (ControllerParams.release_load)
     clear=1,  # [m] the secondary foot's height in stance
     lo_t=1,  # [s] the ballistic flight's start (liftoff)
     lo_c=2,  # [m] its COM

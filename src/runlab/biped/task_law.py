@@ -23,7 +23,8 @@ The law, in order:
    blend from the measured state at its last switch;
 2. the task acceleration ``wdd_des = wdd_d + K_d (wd_d - wd) + K_p (w_d - w)``, shaped in
    stance to keep the foot loaded (``min_load``) and inside the friction cone
-   (``command_friction``);
+   (``command_friction``), and to pull the foot off at the end of the unloading
+   (``release_load``);
 3. Khatib's operational-space solve ``E1 S^T tau = wdd_des - b`` (Eqs. 12-13,
    :func:`~runlab.biped.osc.osc_affine`), or within the torque limits
    (:func:`~runlab.biped.priority.limited_solve`, the COM task first);
@@ -242,6 +243,10 @@ def torque(prog, t, q, v, mode, terms, tab):
         g = P[PROG.g]
         if t - P[PROG.plan_t0] - P[PROG.td_shift] < P[PROG.load_end]:
             wdd[1] = max(wdd[1], -g * (1.0 - P[PROG.min_load]))
+        elif wdd[1] + g < g * P[PROG.release]:
+            # the last of the unloading: pull the foot off rather than track a force
+            # smaller than the model's error
+            wdd[1] = -g * (1.0 + P[PROG.release])
         limit = P[PROG.friction] * max(wdd[1] + g, 0.0)
         wdd[0] = min(max(wdd[0], -limit), limit)
     if P[PROG.act] == 0.0:
