@@ -9,6 +9,7 @@ import pytest
 
 from runlab import __version__
 from runlab.cli import build_parser, main
+from support.signals import default_sigint, python_sigint
 
 
 def _one_error_line(err: str, *words: str) -> None:
@@ -212,7 +213,8 @@ def test_a_long_run_stops_on_ctrl_c(tmp_path):
 
     proc = subprocess.Popen([sys.executable, "-m", "runlab.cli", "biped", "run", "--steps",
                              "1000", "--out", str(tmp_path)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=default_sigint)  # fmt: skip
     lines: queue.Queue = queue.Queue()
 
     def read() -> None:
@@ -295,11 +297,12 @@ def test_ctrl_c_at_random_moments_of_a_run_always_ends_the_same(tmp_path, capsys
     codes = []
     for _ in range(8):
         timer = threading.Timer(rng.uniform(0.3, 0.9), os.kill, (os.getpid(), signal.SIGINT))
-        timer.start()
-        try:
-            codes.append(main(["biped", "run", "--steps", "1000", "--out", str(tmp_path)]))
-        finally:
-            timer.join()
+        with python_sigint():
+            timer.start()
+            try:
+                codes.append(main(["biped", "run", "--steps", "1000", "--out", str(tmp_path)]))
+            finally:
+                timer.join()
         assert capsys.readouterr().err.strip().splitlines()[-1] == "runlab: interrupted"
     assert codes == [130] * 8
 

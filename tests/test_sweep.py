@@ -34,6 +34,7 @@ import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 from runlab.sweep import point_key, run_grid  # noqa: E402
+from support.signals import default_sigint  # noqa: E402
 from support.sweep_probe import ProbeConfig  # noqa: E402
 
 PROBE = "support.sweep_probe"
@@ -148,7 +149,7 @@ def test_ctrl_c_stops_a_parallel_sweep_at_once_without_worker_tracebacks(tmp_pat
             "    sys.stderr.write('interrupted\\n')\n"
             "    raise SystemExit(130)\n")  # fmt: skip
     proc = subprocess.Popen([sys.executable, "-c", code], stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)  # fmt: skip
+                            start_new_session=True, preexec_fn=default_sigint)  # fmt: skip
     deadline = time.time() + 60
     while (not log.exists() or len(log.read_text().split()) < 2) and time.time() < deadline:
         time.sleep(0.05)  # both workers are inside a point
