@@ -158,3 +158,37 @@ def test_without_the_re_plan_a_5cm_step_fells_it_and_flat_ground_never_re_plans(
     assert r.fell and r.failure.reason == "pitch_limit"
     flat = biped.run(ROBOT, TARGETS)
     assert not flat.fell and flat.sim.records["replan"] == []
+
+
+def _touchdown_x(k: int) -> float:
+    """Where the flat run's ``k``-th touchdown puts its foot [m]."""
+    r = biped.run(ROBOT, TARGETS[:5])
+    t, _, leg = [e for e in r.sim.events if e[1] == "touchdown"][k]
+    i = np.searchsorted(r.sim.t, t)
+    return float(ROBOT.foot_position(r.sim.q[i], leg)[0])
+
+
+@pytest.mark.parametrize("behind", [0.0005, 0.05, 0.15])
+def test_a_foot_that_crosses_a_step_edge_below_its_top_is_a_riser_strike(behind):
+    """The plant's ground is a height map: a foot that crosses a step's edge below its top
+    has no level under it but the step's inside, and no riser to push it back. That contact
+    is a strike (``riser_strike``, with the depth), never a stance held up in the step's
+    side. The foot still moves forward as it comes down: a 5 cm step whose edge is 0.5 mm or
+    5 cm behind the flat run's touchdown point is crossed below its top (4.2 and 1.0 cm
+    below, measured at 2 m/s); one 15 cm behind is passed above it, and the foot lands on
+    the top."""
+    x_td = _touchdown_x(3)
+    x = x_td - behind
+    runs = [biped.run(ROBOT, TARGETS, options=SimOptions(engine=e, ground_step_x=x,
+                                                         ground_step_height=0.05))
+            for e in ("python", "compiled")]  # fmt: skip
+    a, b = runs
+    assert a.sim.events == b.sim.events and np.array_equal(a.sim.q, b.sim.q)
+    if behind < 0.1:
+        assert a.fell and a.failure.reason == "riser_strike", a.failure
+        depth = float(a.failure.message.split("riser ")[1].split(" cm")[0]) / 100.0
+        assert 0.0 < depth <= 0.05
+        q = a.sim.q[-1]
+        assert any(abs(ROBOT.foot_position(q, leg)[0] - x) < 1e-6 for leg in (0, 1))
+    else:
+        assert not a.fell

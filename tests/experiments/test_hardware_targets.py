@@ -11,7 +11,7 @@ from runlab.reproduce import studies_hardware as sh
 
 #: Targets not met on main, with the last full run's figure (10 seeds).
 NOT_MET: dict[str, str] = {
-    "hardware": "6/10 (pitch_limit 2, friction_exceeded 2)",
+    "hardware": "5/10 (riser_strike 3, pitch_limit 2)",
     "hardware-mujoco": "6/10 (no_apex 3, pitch_limit 1)",
 }
 

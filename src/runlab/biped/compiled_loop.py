@@ -281,6 +281,13 @@ def _segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense):
             t += he
             S[STATE.t], S[STATE.n] = t, n
             if mode == FLIGHT and k < 2:  # touchdown of foot k
+                fe = kernel.feet(q, tab)
+                depth = ground_height(fe[k, 0], ground) - fe[k, 1]
+                if depth > RISER_DEPTH:  # it crossed an edge below the top: no ground there
+                    info[0], info[1], info[2] = RETURN.failed, FAIL.riser, t
+                    info[3], info[4] = k, depth
+                    failed = True
+                    break
                 v[:] = impact(q, v, k, tab)[0]
                 mode = k
                 S[STATE.mode] = mode
@@ -322,6 +329,12 @@ def _segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense):
         at = STAGE.at_tick
     S[STATE.t], S[STATE.mode], S[STATE.n] = t, mode, n
 
+
+#: How far under the top a located touchdown may be [m]: an event located to 1e-10 s puts
+#: a landing foot within nanometres of the ground it lands on, and one that crossed a
+#: step's edge below its top as deep as the step. A height map has no riser to push the
+#: foot back, so that contact is a strike (``riser_strike``), not a stance.
+RISER_DEPTH = 1e-4
 
 _LOOP_NAMES = ("_record_call", "_controller_state", "_control_point", "_stance_events",
                "_flight_events", "_segment")  # fmt: skip

@@ -93,7 +93,7 @@ EVENT = codes("Event", "touchdown", "liftoff", "apex", "unload", "push")
 #: The failures (``info[1]``), their values in ``info[2:]`` (``pose``: ``info[3:6]`` are
 #: :func:`~runlab.biped.pose.pose_check`'s value, leg and outcome; ``diverged``: another
 #: engine's state diverged).
-FAIL = codes("Failure", "torque", "state", "strike", "pose", "friction", "diverged")
+FAIL = codes("Failure", "torque", "state", "strike", "pose", "friction", "diverged", "riser")
 
 
 class Sense(NamedTuple):
@@ -165,6 +165,9 @@ def _failure_message(code: int, info: np.ndarray, opt) -> tuple[str, str]:
         return "swing_strike", f"swing foot {int(info[3])} hit the ground in stance"
     if code == FAIL.pose:
         return pose_message(int(info[5]), float(info[3]), int(info[4]), opt)
+    if code == FAIL.riser:
+        return "riser_strike", (f"foot {int(info[3])} met a step's riser "
+                                f"{100.0 * info[4]:.1f} cm below its top")
     return "friction_exceeded", f"|lambda_x|/lambda_y = {info[3]:.2f} > mu = {opt.friction}"
 
 

@@ -10,12 +10,14 @@ search on the step length of a single RK4 step (to 1e-10 s), all in
   (Eq. 10) resets the velocity and that foot becomes the stance foot;
 - liftoff: the normal force of the stance foot crosses zero (unilateral contact);
 - apex: the COM vertical velocity crosses zero in flight (recorded, nothing changes);
-- swing strike: the swing foot reaches the ground during stance (a failure).
+- swing strike: the swing foot reaches the ground during stance (a failure);
+- riser strike: a landing foot crosses a step's edge below its top (a failure: the ground is
+  a height map, and nothing but the step's inside is under that foot).
 
 Failures stop the run with the reason, the time and the state (a
 :class:`~runlab.hybrid.Failure`): ``pitch_limit`` (``|th| > 45 deg``), ``hip_too_low``,
 ``foot_below_ground``, ``leg_singular`` (``a - b`` near 0 or pi), ``non_finite_state``,
-``friction_exceeded``, ``swing_strike`` and those of the controller.
+``friction_exceeded``, ``swing_strike``, ``riser_strike`` and those of the controller.
 
 The simulator records everything: the time series, the events, the COM and the COM
 reference at every control call, and what the controller reports through ``record``.
