@@ -291,7 +291,6 @@ def _segment(prog, models, q, v, tau, ref, S, rec, info, at, t_end, cfg, sense):
                 v[:] = impact(q, v, k, tab)[0]
                 mode = k
                 S[STATE.mode] = mode
-                fe = kernel.feet(q, tab)
                 S[STATE.anchor], S[STATE.anchor + 1], S[STATE.has_anchor] = fe[k, 0], fe[k, 1], 1.0
                 info[0], info[1], info[2], info[3] = RETURN.event, EVENT.touchdown, t, k
                 return

@@ -243,7 +243,7 @@ def torque(prog, t, q, v, mode, terms, tab):
         g = P[PROG.g]
         if t - P[PROG.plan_t0] - P[PROG.td_shift] < P[PROG.load_end]:
             wdd[1] = max(wdd[1], -g * (1.0 - P[PROG.min_load]))
-        elif wdd[1] + g < g * P[PROG.release]:
+        elif P[PROG.release] > 0.0 and wdd[1] + g < g * P[PROG.release]:
             # the last of the unloading: pull the foot off rather than track a force
             # smaller than the model's error
             wdd[1] = -g * (1.0 + P[PROG.release])
