@@ -134,3 +134,79 @@ def test_the_unloading_ends_with_a_pull_below_release_load(release):
         assert smallest >= release * (1 - 1e-6)
     else:
         assert smallest < 0.05
+
+
+def _landing_speeds(r, below: float) -> list[float]:
+    """Per touchdown after the first: the landing foot's largest ground speed [m/s] while
+    it is less than ``below`` [m] above the flat ground, before it lands."""
+    res, robot = r.sim, r.robot
+    out = []
+    for t_td, name, leg in res.events:
+        if name != "touchdown" or t_td < 0.3:  # the start's first flight is not a swing
+            continue
+        i1 = int(np.searchsorted(res.t, t_td)) - 1
+        i0 = i1
+        while i0 > 0 and res.mode[i0] < 0 and robot.foot_position(res.q[i0], leg)[1] < below:
+            i0 -= 1
+        x = [robot.foot_position(res.q[i], leg)[0] for i in range(i0, i1 + 1)]
+        out.append(float(np.max(np.abs(np.diff(x) / np.diff(res.t[i0:i1 + 1])))))
+    return out
+
+
+@pytest.mark.parametrize("speed", [2.0, 4.0])
+def test_a_settled_swing_foot_descends_vertically_onto_its_foothold(speed, monkeypatch):
+    """``settle_height`` (here the hardware scenario's 7 cm under its 0.2 m clearance): the
+    landing foot ends its forward motion that high above the ground, so over its last 5 cm
+    (2 cm of tracking lag below 7 cm) it hardly moves forward; without it the foot lands
+    moving forward (0.8 m/s at 2 m/s, 4 m/s at 4 m/s). The settled path keeps the landing
+    leg from full extension: at 4 m/s, where the last 7 cm of descent take long, a path
+    settled regardless of the leg straightens it."""
+    from runlab.biped import controller as ctl
+
+    def go(h):
+        return run(BipedRunConfig(speed=speed, apex_height=0.8, steps=8,
+                                  controller=ControllerParams(settle_height=h,
+                                                              clearance=0.2)))  # fmt: skip
+
+    settled, free = go(0.07), go(0.0)
+    for r in (settled, free):
+        check_running(r.summary, 8)
+    assert max(_landing_speeds(settled, 0.05)) < 0.3
+    assert min(_landing_speeds(free, 0.05)) > 0.7
+    legs = [np.linalg.norm(settled.robot.foot_position(q, leg) - q[:2])
+            for q in settled.sim.q[settled.sim.mode < 0][::3] for leg in (0, 1)]  # fmt: skip
+    assert max(legs) < ctl.SETTLE_EXTENSION * 1.0 + 0.02  # 1.0 m: full extension
+    if speed == 4.0:
+        monkeypatch.setattr(ctl, "SETTLE_EXTENSION", math.inf)
+        assert go(0.07).summary["failure_reason"] == "leg_singular"
+
+
+def _lifted_foot_speeds(r, window: float = 0.04) -> list[float]:
+    """Per liftoff: the lifted foot's slowest ground speed in x [m/s] over ``window`` [s]."""
+    res, robot = r.sim, r.robot
+    out = []
+    for t_lo, name, leg in res.events:
+        i = np.flatnonzero((res.t > t_lo) & (res.t < t_lo + window) & (res.mode < 0))
+        if name == "liftoff" and i.size > 2:
+            x = [robot.foot_position(res.q[j], leg)[0] for j in i]
+            out.append(float(np.min(np.diff(x) / np.diff(res.t[i]))))
+    return out
+
+
+def test_a_settled_swing_path_never_swings_the_lifted_foot_backward(monkeypatch):
+    """On the short flights of the gait designed for ATRIAS's torques, the x motion ended
+    7 cm up leaves the landing foot half the flight: its path speeds up, and the mirrored
+    lifted foot would move backward at 1 m/s right after liftoff, into a step it just
+    left. The settle is held back until the lifted foot's ground speed stays >= 0."""
+    from runlab.biped import controller as ctl
+
+    def go():
+        return run(BipedRunConfig(speed=2.0, steps=10, gait="atrias",
+                                  controller=ControllerParams(settle_height=0.07,
+                                                              clearance=0.2)))  # fmt: skip
+
+    r = go()
+    check_running(r.summary, 10)
+    assert min(_lifted_foot_speeds(r)) > -0.05
+    monkeypatch.setattr(ctl, "SETTLE_LIFTED_SPEED", -math.inf)
+    assert min(_lifted_foot_speeds(go())) < -0.5

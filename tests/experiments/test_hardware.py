@@ -69,7 +69,7 @@ def test_the_hardware_ground_is_seeded_steps_every_few_strides():
     cfg = dataclasses.replace(rb.HARDWARE, steps=40)
     apexes = [x for _, x in rb._nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height,
                                                 cfg.steps, cfg.robot, cfg.plant, cfg.gait,
-                                                cfg.clearance)]  # fmt: skip
+                                                cfg.clearance, cfg.settle_height)]  # fmt: skip
     for seed in range(5):
         edges = rb.hardware_ground(cfg, seed)
         assert edges == rb.hardware_ground(cfg, seed)  # seeded
@@ -113,8 +113,9 @@ def test_the_hardware_cli_takes_the_scenarios_defaults(tmp_path, capsys):
                "10", "--out", str(tmp_path), "--json"])  # fmt: skip
     assert rc == 0
     s = json.loads(capsys.readouterr().out)
-    assert (s["disturbance"], s["gait"], s["sensors"], s["magnitude"], s["steps"]) == (
-        "hardware", "atrias", "mti1", 0.05, 10)
+    assert (s["disturbance"], s["gait"], s["sensors"], s["magnitude"], s["steps"],
+            s["clearance_m"], s["settle_height_m"]) == (
+        "hardware", "atrias", "mti1", 0.05, 10, 0.2, 0.07)
     assert s["runs"][0]["ground_edges"]
     rc = main(["biped", "robustness", "--disturbance", "hardware", "--gait", "paper",
                "--seeds", "1", "--out", str(tmp_path)])  # fmt: skip

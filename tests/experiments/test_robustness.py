@@ -170,3 +170,5 @@ def test_a_higher_swing_clears_an_unseen_step_up():
     assert not high["fell"] and high["steps_completed"] == 12
     with pytest.raises(InvalidParameter, match="clearance"):
         rb.RobustnessConfig(clearance=0.9)
+    with pytest.raises(InvalidParameter, match="settle_height"):
+        rb.RobustnessConfig(settle_height=-0.01)

@@ -70,6 +70,16 @@ from runlab.tslip.model import hip_state
 Record = Callable[[str, Any], None]
 
 
+#: The longest landing leg a settled swing path may plan, as a fraction of the leg's full
+#: extension (``2 link_length``): the five-bar's knees stay 0.63 rad apart, away from the
+#: singular straight leg (``ControllerParams.settle_height``).
+SETTLE_EXTENSION = 0.95
+
+#: The slowest forward ground speed a settled swing path may give the mirrored lifted foot
+#: [m/s] (its offset from the COM mirrors the landing foot's): moving backward right
+#: after liftoff, it met the riser of a step down it had just left.
+SETTLE_LIFTED_SPEED = 0.0
+
 class SlipEmbeddingController:
     """Primary/secondary state machine + operational-space control, following a planner.
 
@@ -115,6 +125,8 @@ class SlipEmbeddingController:
         self._td_shift = 0.0
         self._stance_foot = None
         self._lo_state = None  # (t, com, vcom) of the last liftoff / start
+        self._hip_offset = np.zeros(2)  # hip minus COM at the last flight's start [m]
+        self._settle_leg = SETTLE_EXTENSION * 2.0 * robot.params.link_length  # [m]
         self._foot_x = None  # SwingPath of the foot's x offset from the ballistic COM
         self._foot_x_target = 0.0
         self._foot_y = None
@@ -152,10 +164,25 @@ class SlipEmbeddingController:
         plan = self._plan
         t_td = plan.t0 + plan.t_touchdown
         t_td = max(t_td, t + 1e-3)
-        self._fit_foot_x(t, t_td, p0[0], v0[0], a0[0])
         if self._foot_y is None or self._foot_y.t1 != t_td:
             self._foot_y = Quintic.fit(t, t_td, p0[1], v0[1], a0[1], self._ground,
                                        -self.p.land_speed, 0.0)  # fmt: skip
+        self._fit_foot_x(t, t_td, p0[0], v0[0], a0[0])
+
+    def _settle_time(self, t: float, t_td: float) -> float:
+        """The time the foot's height path passes ``settle_height`` above the believed
+        ground (``t_td`` when off, or the foot is already that low) [s]."""
+        h = self._ground + self.p.settle_height
+        if self.p.settle_height <= 0.0 or self._foot_y(t)[0][0] <= h:
+            return t_td
+        s = np.linspace(t, t_td, 129)
+        y = np.array([self._foot_y(si)[0][0] for si in s])
+        i = int(np.flatnonzero(y > h)[-1])  # the last sample above h (s[0] is one)
+        lo, hi = s[i], s[min(i + 1, s.size - 1)]
+        for _ in range(30):  # bisection on the height path's crossing of h
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self._foot_y(mid)[0][0] > h else (lo, mid)
+        return lo
 
     def _fit_foot_x(self, t: float, t_td: float, px: float, vx: float, ax: float) -> None:
         """Horizontal foot path, as an offset from the ballistic COM (:class:`SwingPath`).
@@ -163,13 +190,43 @@ class SlipEmbeddingController:
         It ends at the plan's foot target with zero ground speed. The offset is shaped
         (brake, hover, retract) so the foot does not swing far ahead of the COM mid-flight,
         where the leg (and the mirrored secondary) would reach full extension.
+
+        With ``settle_height`` the x motion ends when the foot's height path passes that
+        height above the believed ground, so the foot descends vertically onto its target
+        (one moving forward as it lands meets the riser of an unforeseen step up), or
+        later, as early as keeps the mirrored lifted foot from moving backward over the
+        ground (offset rate at most the COM's speed): the shorter x motion swings the
+        landing foot faster, and the mirror swings the lifted foot back into the step it
+        left.
         """
         c0, cv0, ca0 = self._ballistic(t)
-        c1, cv1, _ = self._ballistic(t_td)
+        u0, du0, ddu0 = px - c0[0], vx - cv0[0], ax - ca0[0]
         self._foot_x_target = self._plan.foot_x
-        self._foot_x = SwingPath.fit(t, t_td, px - c0[0], vx - cv0[0], ax - ca0[0],
-                                     self._foot_x_target - c1[0], -cv1[0],
-                                     self.p.swing_reach)  # fmt: skip
+
+        def path(t1: float) -> SwingPath:
+            c1, cv1, _ = self._ballistic(t1)
+            return SwingPath.fit(t, t1, u0, du0, ddu0, self._foot_x_target - c1[0], -cv1[0],
+                                 self.p.swing_reach)  # fmt: skip
+
+        def settle_ok(sp: SwingPath) -> bool:
+            ts = np.linspace(sp.t0, sp.t1, 33)
+            u, du = np.array([sp(si)[:2] for si in ts])[:, :, 0].T
+            if du.max() > max(cv0[0] - SETTLE_LIFTED_SPEED, du0) + 1e-9:
+                return False  # the mirrored lifted foot would move backward
+            for si, ui in zip(ts, u, strict=True):  # the landing leg within SETTLE_EXTENSION
+                c = self._ballistic(si)[0]
+                d = np.array([c[0] + ui, self._foot_y(si)[0][0]]) - (c + self._hip_offset)
+                if np.hypot(d[0], d[1]) > self._settle_leg:
+                    return False
+            return True
+
+        lo, hi = self._settle_time(t, t_td), t_td
+        if lo < hi and not settle_ok(path(lo)):
+            for _ in range(20):  # the earliest end that keeps both
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if not settle_ok(path(mid)) else (lo, mid)
+            lo = hi
+        self._foot_x = path(lo)
 
     def _lift_trajectory(self, t: float, y0: float) -> Quintic:
         """Secondary foot height after liftoff: up to ``clearance`` in ``lift_time``."""
@@ -313,6 +370,7 @@ class SlipEmbeddingController:
     def _start_flight(self, t: float, q: np.ndarray, v: np.ndarray, lifted: int) -> None:
         """Plan from the flight state, aim the primary foot and lift the ``lifted`` one."""
         r = self.robot
+        self._hip_offset = q[:2] - r.com(q)
         self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]))
         f = r.foot_position(q, self.primary)
         fv = r.foot_jacobian(q, self.primary) @ v
@@ -398,10 +456,10 @@ class SlipEmbeddingController:
             # touchdown time moved (TSLIP-VPPC re-plans the stride) re-times the foot too.
             p, vv, a = self._primary_foot(t)
             t_td = self._plan.t0 + self._plan.t_touchdown
-            if t_td != self._foot_x.t1 and t_td > t + 1e-3 and self._stance_foot is None:
+            if t_td != self._foot_y.t1 and t_td > t + 1e-3 and self._stance_foot is None:
                 self._fit_primary_foot(t, p, vv, a)
             else:
-                self._fit_foot_x(t, self._foot_x.t1, p[0], vv[0], a[0])
+                self._fit_foot_x(t, self._foot_y.t1, p[0], vv[0], a[0])
 
     def program(self) -> Program:
         """The controller's decisions as arrays, which its law reads
@@ -539,6 +597,7 @@ class SlipEmbeddingController:
         self._record("replan_trigger", (t, "flight"))
         self._stance_foot = None
         p, vv, a = self._primary_foot(t)  # on the old flight: its path is relative to it
+        self._hip_offset = q[:2] - r.com(q)
         self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]),
                           "replan")  # fmt: skip
         if decided:

@@ -58,6 +58,17 @@ class ControllerParams:
         2.5 m/s), the path brakes, hovers and retracts instead
         (:class:`~runlab.biped.trajectories.SwingPath`); otherwise the leg, and the
         mirrored secondary, would reach full extension.
+    settle_height : float
+        The swing foot reaches its touchdown target in x this high above the believed
+        ground [m], and descends vertically from there: a foot still moving forward as it
+        meets an unforeseen step up strikes the step's riser. Set it above the largest such
+        step plus the foot's tracking lag (about 2 cm of descent at the default gains) and
+        well below ``clearance``. Where ending there would swing the mirrored lifted foot
+        backward or straighten the landing leg, the x motion ends as early as avoids both
+        (:meth:`~runlab.biped.controller.SlipEmbeddingController`'s swing path). Measured,
+        hardware scenario at 7 cm, 30 seeds: 12/30 -> 25/30 on runlab's plant, 19/30 ->
+        22/30 in MuJoCo. 0 (default): the x motion ends at the planned touchdown, and the
+        foot lands moving forward (0.8 m/s at 2 m/s and 0.2 m clearance).
     lift_accel : float
         Upward foot acceleration commanded at liftoff [m/s^2]. A foot that leaves the
         ground at rest with zero commanded acceleration can fall straight back under the
@@ -129,6 +140,7 @@ class ControllerParams:
     release_load: float = param(0.05, unit="-", lo=0.0, hi=0.5)
     command_friction: float = param(0.8, unit="-", lo=0.0, lo_open=True)
     swing_reach: float = param(0.45, unit="m", lo=0.0, hi=2.0, lo_open=True)
+    settle_height: float = param(0.0, unit="m", lo=0.0, hi=0.5)
     lift_accel: float = param(10.0, unit="m/s^2", lo=0.0, hi=200.0)
     trunk_control: bool = bool_param(True, source="Sec. IV-B")
     eigenvalues: tuple[float, float, float] = tuple_param(

@@ -127,7 +127,8 @@ def _cmd_robustness(args: argparse.Namespace) -> int:
     # An unset flag takes the hardware scenario's value under --disturbance hardware.
     base = robustness.HARDWARE if args.disturbance == "hardware" else robustness.FULL
     given = {name: getattr(args, name)
-             for name in ("magnitude", "steps", "gait", "sensors", "clearance")}
+             for name in ("magnitude", "steps", "gait", "sensors", "clearance",
+                          "settle_height")}
     cfg = robustness.RobustnessConfig(
         disturbance=args.disturbance, seeds=args.seeds, controller=args.controller,
         speed=args.speed, plant=args.plant,
@@ -304,7 +305,8 @@ def add_commands(sub) -> None:
                  "gait, ATRIAS's torque limits, the sensor model and estimator, one tick of "
                  "delay, a +-10% model error and unforeseen ground steps of +-MAGNITUDE "
                  "metres every 2 to 4 strides, 100 strides (its flags' defaults: --magnitude "
-                 "0.05 --steps 100 --gait atrias --sensors mti1 --clearance 0.2).")  # fmt: skip
+                 "0.05 --steps 100 --gait atrias --sensors mti1 --clearance 0.2 "
+                 "--settle-height 0.07).")  # fmt: skip
     for flag, name, text, kw in (
         ("--disturbance", "disturbance", "the disturbance", {}),
         ("--magnitude", "magnitude", "its size; model-error: the relative error (0.1 = "
@@ -327,6 +329,10 @@ def add_commands(sub) -> None:
     rb.add_argument("--clearance", type=finite("--clearance"), metavar="M",
                     help="the swing foot's clearance [m], in [0, 0.5] (ControllerParams."
                     "clearance) [default: 0.08; hardware: 0.2]")  # fmt: skip
+    rb.add_argument("--settle-height", type=finite("--settle-height"), metavar="M",
+                    help="the swing foot ends its forward motion this high above the "
+                    "ground it believes and descends vertically [m], in [0, 0.5] "
+                    "(ControllerParams.settle_height) [default: 0; hardware: 0.07]")  # fmt: skip
     add_output_args(rb)
 
     from runlab.experiments.secer_cinar.envelope import EnvelopeConfig

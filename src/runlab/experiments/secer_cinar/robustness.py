@@ -34,7 +34,8 @@ The disturbances:
   [m] (a random sign; the level a random walk kept within +-0.3 m) every 2 to 4 strides
   from stride 3 to 8 on, each edge at a nominal apex's COM ``x`` (at most
   :data:`~runlab.biped.options.GROUND_EDGES` edges; level after them). 100 strides, the
-  swing clearance 0.2 m (:data:`HARDWARE`).
+  swing clearance 0.2 m, the swing foot's forward motion ended 7 cm above the believed
+  ground (:data:`HARDWARE`).
 
 ``sensors="mti1"`` puts the sensor model and its estimator under any other disturbance too
 (not with ``noise``, the raw noise it replaces).
@@ -104,6 +105,11 @@ class RobustnessConfig:
     clearance : float or None
         The swing foot's clearance [m] (``ControllerParams.clearance``); None: the default,
         0.08 m. A foot lifted higher steps over an unseen step up.
+    settle_height : float or None
+        Height above the believed ground at which the swing foot ends its forward motion
+        and descends vertically [m] (``ControllerParams.settle_height``); None: the
+        default, 0 (off). A foot still moving forward as it meets an unseen step up strikes
+        its riser.
     gait : str
         ``"paper"`` or ``"atrias"`` (:func:`runlab.biped.gait.run_gait`).
     """
@@ -122,6 +128,7 @@ class RobustnessConfig:
                                 "state estimate from the sensor model "
                                 "(runlab.biped.sensors)")  # fmt: skip
     clearance: float | None = None
+    settle_height: float | None = None
     gait: str = choice_param("paper", GAITS, source="issue 23",
                              doc="paper: the paper's gait at apex_height; atrias: the gait "
                              "designed for the speed within ATRIAS's envelope "
@@ -135,10 +142,11 @@ class RobustnessConfig:
             kind = "an integer" if self.disturbance == "delay" else "a number"
             raise InvalidParameter("magnitude", self.magnitude,
                                    f"{kind} in [0, {top:g}] for {self.disturbance}")  # fmt: skip
-        if self.clearance is not None and not (is_number(self.clearance)
-                                               and 0.0 <= self.clearance <= 0.5):  # fmt: skip
-            raise InvalidParameter("clearance", self.clearance,
-                                   "None or a swing-foot clearance in [0, 0.5] [m]")
+        for name, what in (("clearance", "a swing-foot clearance"),
+                           ("settle_height", "a settle height")):
+            value = getattr(self, name)
+            if value is not None and not (is_number(value) and 0.0 <= value <= 0.5):
+                raise InvalidParameter(name, value, f"None or {what} in [0, 0.5] [m]")
         if self.sensors != "none" and self.disturbance == "noise":
             raise InvalidParameter("sensors", self.sensors, "'none' with the raw 'noise' "
                                    "disturbance (the sensor model replaces it)")  # fmt: skip
@@ -151,9 +159,11 @@ class RobustnessConfig:
 
 FULL = RobustnessConfig()
 #: The hardware scenario: +-5 cm steps, 100 strides, the designed gait, the sensor model,
-#: the swing foot lifted 0.2 m (the 0.08 m default trips on unseen steps up).
+#: the swing foot lifted 0.2 m (the 0.08 m default trips on unseen steps up) and settled
+#: 7 cm up (the 5 cm steps and 2 cm for the foot's tracking lag: a foot moving forward
+#: as it meets an unseen step's top strikes its riser).
 HARDWARE = RobustnessConfig(disturbance="hardware", magnitude=0.05, steps=100, gait="atrias",
-                            sensors="mti1", clearance=0.2)  # fmt: skip
+                            sensors="mti1", clearance=0.2, settle_height=0.07)  # fmt: skip
 FAST = RobustnessConfig(disturbance="ground-step", magnitude=0.05, seeds=2, steps=12)
 
 
@@ -184,8 +194,8 @@ def _run(cfg: RobustnessConfig, model: BipedParams, options=None, seed: int = 0)
     # The gait is designed once, offline, on the nominal robot.
     gait = run_gait(cfg.gait, cfg.robot, cfg.speed, cfg.apex_height)
     targets = [ApexState(gait.apex_height, cfg.speed)] * cfg.steps
-    params = ControllerParams() if cfg.clearance is None else ControllerParams(
-        clearance=cfg.clearance)
+    given = {"clearance": cfg.clearance, "settle_height": cfg.settle_height}
+    params = ControllerParams(**{k: v for k, v in given.items() if v is not None})
     params = controller_params(params, options.sensors)  # acting on an estimate
     ctrl = gait_controller(PlanarBiped(model), targets, gait, cfg.controller, params)
     plant = PlanarBiped(cfg.robot)
@@ -215,7 +225,8 @@ def run_one(cfg: RobustnessConfig, seed: int) -> dict:
     elif cfg.disturbance == "push":
         k, impulse, phase = push(cfg.steps, cfg.magnitude, seed)
         apexes = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps,
-                                 cfg.robot, cfg.plant, cfg.gait, cfg.clearance)  # fmt: skip
+                                 cfg.robot, cfg.plant, cfg.gait, cfg.clearance,
+                                 cfg.settle_height)  # fmt: skip
         t = apexes[k][0] + phase * (apexes[k + 1][0] - apexes[k][0])
         r = _run(cfg, cfg.robot, SimOptions(push_time=t, push_impulse=impulse), seed)
         extra = {"push_stride": k, "push_impulse_Ns": impulse, "push_time_s": t}
@@ -233,7 +244,8 @@ def run_one(cfg: RobustnessConfig, seed: int) -> dict:
     else:
         k, height = ground_step(cfg.steps, cfg.magnitude, seed)
         x = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps,
-                            cfg.robot, cfg.plant, cfg.gait, cfg.clearance)[k][1]  # fmt: skip
+                            cfg.robot, cfg.plant, cfg.gait, cfg.clearance,
+                                 cfg.settle_height)[k][1]  # fmt: skip
         r = _run(cfg, cfg.robot, SimOptions(ground_step_x=x, ground_step_height=height), seed)
         extra = {"step_stride": k, "step_height_m": height, "step_x_m": x}
     return {
@@ -262,7 +274,7 @@ def hardware_ground(cfg: RobustnessConfig, seed: int) -> tuple[tuple[float, floa
 
     rng = np.random.default_rng([int(seed), 0x6A7D])
     apexes = _nominal_apexes(cfg.controller, cfg.speed, cfg.apex_height, cfg.steps, cfg.robot,
-                             cfg.plant, cfg.gait, cfg.clearance)  # fmt: skip
+                             cfg.plant, cfg.gait, cfg.clearance, cfg.settle_height)  # fmt: skip
     k = int(rng.integers(HARDWARE_FIRST[0], HARDWARE_FIRST[1] + 1))
     edges, level = [], 0.0
     while k < len(apexes) - 1 and len(edges) < GROUND_EDGES:
@@ -284,11 +296,12 @@ def push(steps: int, magnitude: float, seed: int) -> tuple[int, float, float]:
 @functools.lru_cache(maxsize=8)
 def _nominal_apexes(controller: str, speed: float, apex_height: float, steps: int,
                     robot: BipedParams, plant: str = "runlab", gait: str = "paper",
-                    clearance: float | None = None) -> tuple[tuple[float, float], ...]:  # fmt: skip
+                    clearance: float | None = None, settle_height: float | None = None,
+                    ) -> tuple[tuple[float, float], ...]:  # fmt: skip
     """Time [s] and COM ``x`` [m] at each apex of the undisturbed run."""
     cfg = RobustnessConfig(controller=controller, speed=speed, apex_height=apex_height,
                            steps=steps, robot=robot, plant=plant, gait=gait,
-                           clearance=clearance)  # fmt: skip
+                           clearance=clearance, settle_height=settle_height)  # fmt: skip
     return tuple((float(a["t"]), float(a["com"][0])) for a in _run(cfg, robot).apexes())
 
 
@@ -303,7 +316,7 @@ def run(cfg: RobustnessConfig, progress: Callable[[int], None] | None = None) ->
         "disturbance": cfg.disturbance, "magnitude": cfg.magnitude,
         "controller": cfg.controller, "speed_m_per_s": cfg.speed, "steps": cfg.steps,
         "plant": cfg.plant, "gait": cfg.gait, "sensors": cfg.sensors,
-        "clearance_m": cfg.clearance, "runs": runs,
+        "clearance_m": cfg.clearance, "settle_height_m": cfg.settle_height, "runs": runs,
         "survived": sum(1 for x in runs if not x["fell"]),
         "seeds": cfg.seeds,
     }  # fmt: skip
