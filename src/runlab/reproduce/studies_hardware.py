@@ -3,7 +3,9 @@ ATRIAS's torques, on the sensor model, through the disturbances a robot meets.
 
 Every case runs both controllers; runlab's targets bind the momentum controller. The cases
 run at two swing clearances, the default 0.08 m and 0.2 m: a foot lifted 8 cm trips on an
-unseen step up of 10 cm, so the targets are judged at 0.2 m, and the table shows both.
+unseen step up of 10 cm, so the targets are judged at 0.2 m, and the table shows both. At
+0.2 m the hardware scenario's swing foot also ends its forward motion 7 cm up
+(``RobustnessConfig.settle_height``); the 0.08 m column is the default swing.
 """
 
 from __future__ import annotations
@@ -51,9 +53,13 @@ def _robust_config(case: tuple, controller: str, clearance: float, fast: bool):
     _, _, disturbance, magnitude, plant, _ = case
     base = HARDWARE if disturbance == "hardware" else RobustnessConfig()
     steps = base.steps if not fast else (8 if disturbance == "hardware" else 12)
+    # The hardware scenario's settled swing goes with its clearance (the judged one); the
+    # 0.08 m column is the default swing, unsettled.
+    settle = base.settle_height if clearance == JUDGED else None
     return RobustnessConfig(disturbance=disturbance, magnitude=magnitude, seeds=_seeds(fast),
                             steps=steps, controller=controller, plant=plant, gait=base.gait,
-                            sensors=base.sensors, clearance=clearance)  # fmt: skip
+                            sensors=base.sensors, clearance=clearance,
+                            settle_height=settle)  # fmt: skip
 
 
 def _speeds(fast: bool) -> tuple[tuple[float, ...], tuple[float, ...]]:
@@ -137,10 +143,13 @@ def _hardware_judge(s: dict[str, dict], fast: bool) -> Verdict:
                              f"{x['survived']} of {seeds} seeds"))  # fmt: skip
         numbers[key] = Number(f"{label}: momentum survives", f"{x['survived']}/{seeds}",
                               f">= {need}/10")
+    from runlab.experiments.secer_cinar.robustness import HARDWARE
+
     cols = ["case"] + [f"{NAMES[c]}, {h:g} m" for c in CONTROLLERS for h in CLEARANCES]
     table = {"title": "Survivors (seeds) and the largest |pitch| of the survivors, 2 m/s; "
                       "columns: controller, swing clearance (the envelope and Fig. 5 rows: "
-                      "the default clearance)",
+                      f"the default clearance; the hardware rows at {JUDGED:g} m: the swing "
+                      f"foot settled {100 * HARDWARE.settle_height:g} cm up)",
              "columns": [*cols, "target (momentum)"], "rows": rows}  # fmt: skip
     met = sum(c.status == "holds" for c in claims)
     head = f"{met} of {len(claims)} targets met (momentum, clearance {JUDGED:g} m)"
