@@ -100,6 +100,15 @@ def test_the_hardware_scenario_never_exceeds_the_limits(plant):
     assert x["ground_edges"] and x["ground_edges"][0][1] in (0.05, -0.05)
 
 
+def test_the_report_judges_the_hardware_scenarios_swing():
+    from runlab.reproduce import studies_hardware as sh
+
+    assert sh.JUDGED == rb.HARDWARE.clearance
+    assert sh._robust_config(sh.CASES[-1], "momentum", sh.JUDGED, False).settle_height == (
+        rb.HARDWARE.settle_height)
+    assert sh._robust_config(sh.CASES[-1], "momentum", 0.08, False).settle_height is None
+
+
 def test_the_hardware_scenario_is_the_designed_gait_on_the_sensors():
     for name, value in (("gait", "paper"), ("sensors", "none")):
         with pytest.raises(InvalidParameter, match=name):
@@ -115,7 +124,7 @@ def test_the_hardware_cli_takes_the_scenarios_defaults(tmp_path, capsys):
     s = json.loads(capsys.readouterr().out)
     assert (s["disturbance"], s["gait"], s["sensors"], s["magnitude"], s["steps"],
             s["clearance_m"], s["settle_height_m"]) == (
-        "hardware", "atrias", "mti1", 0.05, 10, 0.2, 0.07)
+        "hardware", "atrias", "mti1", 0.05, 10, 0.25, 0.07)
     assert s["runs"][0]["ground_edges"]
     rc = main(["biped", "robustness", "--disturbance", "hardware", "--gait", "paper",
                "--seeds", "1", "--out", str(tmp_path)])  # fmt: skip

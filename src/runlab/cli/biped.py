@@ -305,7 +305,7 @@ def add_commands(sub) -> None:
                  "gait, ATRIAS's torque limits, the sensor model and estimator, one tick of "
                  "delay, a +-10% model error and unforeseen ground steps of +-MAGNITUDE "
                  "metres every 2 to 4 strides, 100 strides (its flags' defaults: --magnitude "
-                 "0.05 --steps 100 --gait atrias --sensors mti1 --clearance 0.2 "
+                 "0.05 --steps 100 --gait atrias --sensors mti1 --clearance 0.25 "
                  "--settle-height 0.07).")  # fmt: skip
     for flag, name, text, kw in (
         ("--disturbance", "disturbance", "the disturbance", {}),
@@ -328,7 +328,7 @@ def add_commands(sub) -> None:
                                               "mti1]"))  # fmt: skip
     rb.add_argument("--clearance", type=finite("--clearance"), metavar="M",
                     help="the swing foot's clearance [m], in [0, 0.5] (ControllerParams."
-                    "clearance) [default: 0.08; hardware: 0.2]")  # fmt: skip
+                    "clearance) [default: 0.08; hardware: 0.25]")  # fmt: skip
     rb.add_argument("--settle-height", type=finite("--settle-height"), metavar="M",
                     help="the swing foot ends its forward motion this high above the "
                     "ground it believes and descends vertically [m], in [0, 0.5] "

@@ -2,10 +2,10 @@
 ATRIAS's torques, on the sensor model, through the disturbances a robot meets.
 
 Every case runs both controllers; runlab's targets bind the momentum controller. The cases
-run at two swing clearances, the default 0.08 m and 0.2 m: a foot lifted 8 cm trips on an
-unseen step up of 10 cm, so the targets are judged at 0.2 m, and the table shows both. At
-0.2 m the hardware scenario's swing foot also ends its forward motion 7 cm up
-(``RobustnessConfig.settle_height``); the 0.08 m column is the default swing.
+run at two swing clearances, the default 0.08 m and the hardware scenario's 0.25 m: a foot
+lifted 8 cm trips on an unseen step up of 10 cm, so the targets are judged at 0.25 m, and the
+table shows both. At 0.25 m the hardware scenario's swing foot also ends its forward motion
+7 cm up (``RobustnessConfig.settle_height``); the 0.08 m column is the default swing.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ SPEEDS_600 = (0.0, 0.5, 1.0, 1.5, 2.0, 2.5)
 SPEEDS_1210 = (0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0)
 #: The swing clearances [m] every robustness case runs at; the targets are judged at the
 #: second (:data:`JUDGED`).
-CLEARANCES = (0.08, 0.2)
-JUDGED = 0.2
+CLEARANCES = (0.08, 0.25)
+JUDGED = 0.25  # the hardware scenario's (robustness.HARDWARE.clearance)
 #: ``(key, label, disturbance, magnitude, plant, survivors needed of 10)``.
 CASES = (
     ("sensors-1x", "sensors at the data sheet", "sensors", 1.0, "runlab", 10),

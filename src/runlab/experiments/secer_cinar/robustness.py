@@ -34,7 +34,7 @@ The disturbances:
   [m] (a random sign; the level a random walk kept within +-0.3 m) every 2 to 4 strides
   from stride 3 to 8 on, each edge at a nominal apex's COM ``x`` (at most
   :data:`~runlab.biped.options.GROUND_EDGES` edges; level after them). 100 strides, the
-  swing clearance 0.2 m, the swing foot's forward motion ended 7 cm above the believed
+  swing clearance 0.25 m, the swing foot's forward motion ended 7 cm above the believed
   ground (:data:`HARDWARE`).
 
 ``sensors="mti1"`` puts the sensor model and its estimator under any other disturbance too
@@ -159,11 +159,13 @@ class RobustnessConfig:
 
 FULL = RobustnessConfig()
 #: The hardware scenario: +-5 cm steps, 100 strides, the designed gait, the sensor model,
-#: the swing foot lifted 0.2 m (the 0.08 m default trips on unseen steps up) and settled
-#: 7 cm up (the 5 cm steps and 2 cm for the foot's tracking lag: a foot moving forward
-#: as it meets an unseen step's top strikes its riser).
+#: the swing foot lifted 0.25 m (the 0.08 m default trips on unseen steps up; 30 seeds on
+#: runlab's plant: 8, 21, 25, 28 and 27 survive at 0.12, 0.15, 0.2, 0.25 and 0.3 m, in
+#: MuJoCo 22, 24 and 24 at 0.2, 0.25 and 0.3 m) and settled 7 cm up (the 5 cm steps and
+#: 2 cm for the foot's tracking lag: a foot moving forward as it meets an unseen step's
+#: top strikes its riser).
 HARDWARE = RobustnessConfig(disturbance="hardware", magnitude=0.05, steps=100, gait="atrias",
-                            sensors="mti1", clearance=0.2, settle_height=0.07)  # fmt: skip
+                            sensors="mti1", clearance=0.25, settle_height=0.07)  # fmt: skip
 FAST = RobustnessConfig(disturbance="ground-step", magnitude=0.05, seeds=2, steps=12)
 
 
