@@ -11,7 +11,6 @@ from runlab.reproduce import studies_hardware as sh
 
 #: Targets not met on main, with the last full run's figure (10 seeds).
 NOT_MET: dict[str, str] = {
-    "hardware": "7/10 (friction_exceeded 2, pitch_limit 1)",
     "hardware-mujoco": "7/10 (no_apex 3)",
 }
 
