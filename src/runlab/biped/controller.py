@@ -194,10 +194,14 @@ class SlipEmbeddingController:
         With ``settle_height`` the x motion ends when the foot's height path passes that
         height above the believed ground, so the foot descends vertically onto its target
         (one moving forward as it lands meets the riser of an unforeseen step up), or
-        later, as early as keeps the mirrored lifted foot from moving backward over the
-        ground (offset rate at most the COM's speed): the shorter x motion swings the
-        landing foot faster, and the mirror swings the lifted foot back into the step it
-        left.
+        later, as early as keeps two things: the mirrored lifted foot does not move
+        backward over the ground (the offset's rate stays at most the COM's speed less
+        :data:`SETTLE_LIFTED_SPEED`), since the shorter x motion swings the landing foot
+        faster and the mirror swings the lifted foot back into the step it left; and the
+        planned landing leg, from the hip predicted as the ballistic COM plus the offset
+        measured at the flight's start, stays within :data:`SETTLE_EXTENSION` of full
+        extension (at 4 m/s the last centimetres of descent take long, and a path settled
+        there straightened the leg).
         """
         c0, cv0, ca0 = self._ballistic(t)
         u0, du0, ddu0 = px - c0[0], vx - cv0[0], ax - ca0[0]

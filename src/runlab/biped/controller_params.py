@@ -65,10 +65,11 @@ class ControllerParams:
         step plus the foot's tracking lag (about 2 cm of descent at the default gains) and
         well below ``clearance``. Where ending there would swing the mirrored lifted foot
         backward or straighten the landing leg, the x motion ends as early as avoids both
-        (:meth:`~runlab.biped.controller.SlipEmbeddingController`'s swing path). Measured,
-        hardware scenario at 7 cm, 30 seeds: 12/30 -> 25/30 on runlab's plant, 19/30 ->
-        22/30 in MuJoCo. 0 (default): the x motion ends at the planned touchdown, and the
-        foot lands moving forward (0.8 m/s at 2 m/s and 0.2 m clearance).
+        (:class:`~runlab.biped.controller.SlipEmbeddingController`'s swing path). Measured,
+        hardware scenario at 7 cm and 0.2 m clearance, 30 seeds: 12/30 -> 25/30 on
+        runlab's plant, 19/30 -> 22/30 in MuJoCo. 0 (default): the x motion ends at the
+        planned touchdown, and the foot lands moving forward (0.8 m/s at 2 m/s and 0.2 m
+        clearance).
     lift_accel : float
         Upward foot acceleration commanded at liftoff [m/s^2]. A foot that leaves the
         ground at rest with zero commanded acceleration can fall straight back under the
