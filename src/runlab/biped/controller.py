@@ -374,8 +374,9 @@ class SlipEmbeddingController:
     def _start_flight(self, t: float, q: np.ndarray, v: np.ndarray, lifted: int) -> None:
         """Plan from the flight state, aim the primary foot and lift the ``lifted`` one."""
         r = self.robot
-        self._hip_offset = q[:2] - r.com(q)
-        self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]))
+        c = r.com(q)
+        self._hip_offset = q[:2] - c
+        self._plan_stride(t, c, r.com_velocity(q, v), float(q[TH]), float(v[TH]))
         f = r.foot_position(q, self.primary)
         fv = r.foot_jacobian(q, self.primary) @ v
         self._foot_y = None
@@ -601,8 +602,9 @@ class SlipEmbeddingController:
         self._record("replan_trigger", (t, "flight"))
         self._stance_foot = None
         p, vv, a = self._primary_foot(t)  # on the old flight: its path is relative to it
-        self._hip_offset = q[:2] - r.com(q)
-        self._plan_stride(t, r.com(q), r.com_velocity(q, v), float(q[TH]), float(v[TH]),
+        c = r.com(q)
+        self._hip_offset = q[:2] - c
+        self._plan_stride(t, c, r.com_velocity(q, v), float(q[TH]), float(v[TH]),
                           "replan")  # fmt: skip
         if decided:
             self._apex_decision(t, q, v, "stride_replan")
